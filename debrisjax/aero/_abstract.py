@@ -1,0 +1,25 @@
+"""The interface every aerodynamic model implements."""
+
+import abc
+
+import equinox as eqx
+from jaxtyping import Array, ArrayLike, Float
+
+
+class AbstractAero(eqx.Module):
+    """Aerodynamic coefficients of a body over the full circle of angle of attack.
+
+    `coefficients(alpha)` takes the angle of attack `alpha` [rad] (any real value; models are
+    2*pi-periodic unless stated) and returns `(C_L, C_D, C_M)`, dimensionless, referred to the
+    reference area S and, for C_M, the reference length l, about the centre of mass (positive
+    nose up). `CMq` is the pitch-damping derivative dC_M/d(q l / (2 V)) (<= 0 for damping).
+    One example at a time: vmap for batches.
+    """
+
+    CMq: eqx.AbstractVar[float | Array]
+
+    @abc.abstractmethod
+    def coefficients(
+        self, alpha: ArrayLike
+    ) -> tuple[Float[Array, "..."], Float[Array, "..."], Float[Array, "..."]]:
+        """Lift, drag and pitching-moment coefficients at angle of attack `alpha` [rad]."""
