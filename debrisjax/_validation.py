@@ -44,7 +44,7 @@ def check_range(
     ok &= (array < high) | ((array == high) & high_inclusive)
     if not np.all(ok):
         left = "[" if low_inclusive else "("
-        right = "]" if high_inclusive else ")"
+        right = "]" if high_inclusive and math.isfinite(high) else ")"
         suffix = f" {unit}" if unit else ""
         raise ValueError(
             f"{name} = {_fmt(value)}{suffix} is not valid: must be a finite number in "

@@ -4,7 +4,7 @@ import abc
 
 import equinox as eqx
 import jax.numpy as jnp
-from jaxtyping import Array, Bool, Float, ArrayLike
+from jaxtyping import Array, ArrayLike, Bool, Float
 
 from .._validation import is_concrete
 

@@ -1,0 +1,287 @@
+"""`simulate`: one body's fall from release to ground impact, on diffrax."""
+
+import diffrax
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+import optimistix as optx
+
+from ._angles import unwrap_series, wrap_angle
+from ._body import Body
+from ._environment import Environment
+from ._gravity import AbstractGravity, ConstantGravity
+from ._initial import InitialConditions
+from ._results import Flight, Impact, Trajectory
+from ._solvers import resolve_solver
+from ._status import Status
+from ._validation import check_range, is_concrete
+from ._wind import AbstractWind, ConstantWind
+from .atmosphere import USSA76, AbstractAtmosphere
+from .dynamics import AbstractModel, PlanarModel
+
+_APOGEE, _SKIPPED = -1, -2  # phase codes beside the `Status` values
+
+DEFAULT_ROOT_FINDER = optx.Bisection(rtol=1e-12, atol=1e-9)
+"""Root finder of the ground and apogee events. It stops when the bracket is below
+1e-9 s + 1e-12 t AND the event function (altitude [m] or vertical speed [m/s]) is below 1e-9;
+tighter absolute values are lost to round-off and end in a root-finder failure. Bisection also
+works under pmap and shard_map (Newton did not, PERFORMANCE_NOTES.md); gradients come from the
+implicit function theorem either way."""
+
+
+def simulate(
+    body: Body,
+    initial: InitialConditions,
+    *,
+    atmosphere: AbstractAtmosphere = USSA76(),
+    wind: AbstractWind = ConstantWind(0.0),
+    gravity: AbstractGravity = ConstantGravity(),
+    ground_altitude=0.0,
+    model: AbstractModel = PlanarModel(),
+    solver="tsit5",
+    rtol=1e-8,
+    atol=1e-8,
+    max_time=3600.0,
+    saveat=None,
+    max_steps: int = 65536,
+    adjoint: diffrax.AbstractAdjoint = diffrax.RecursiveCheckpointAdjoint(),
+    root_finder: optx.AbstractRootFinder = DEFAULT_ROOT_FINDER,
+) -> Flight:
+    """Simulate one body from release until it reaches the ground.
+
+    **Arguments:**
+
+    - `body`, `initial`: the fragment and its release state.
+    - `atmosphere`, `wind`, `gravity`, `ground_altitude` [m]: the environment.
+    - `model`: equations of motion (default the exact planar model).
+    - `solver`: a name in `debrisjax.SOLVERS` ("tsit5", "dopri8", "kvaerno5", ...) or a diffrax
+      solver; adaptive PID step-size control with relative/absolute tolerances `rtol`, `atol`.
+    - `max_time` [s]: the fall is abandoned (status "max_time") at this time.
+    - `saveat`: `None` (impact summary only), an output step [s], or a 1-D array of times [s].
+    - `max_steps`: solver steps allowed in each of the two phases (ascent, descent).
+    - `adjoint`: diffrax adjoint; `diffrax.ForwardMode()` for `jax.jacfwd`/`jax.jvp`, the default
+      `RecursiveCheckpointAdjoint` for `jax.grad`.
+
+    **Returns:** a `Flight` with `impact` (an `Impact`) and `trajectory` (a `Trajectory`, or
+    `None` when `saveat` is `None`). Failures are statuses, never exceptions: the function
+    works under `jax.vmap` over bodies and initial states, and under `jax.grad`/`jax.jacfwd`.
+    Concrete out-of-range inputs raise `ValueError` naming the field.
+    """
+    env = Environment(atmosphere, wind, gravity, ground_altitude)
+    _check_edges(initial, env, rtol, atol, max_time)
+    times = _output_times(saveat, max_time)
+    return _simulate(
+        body,
+        initial,
+        env,
+        jnp.asarray(rtol, float),
+        jnp.asarray(atol, float),
+        jnp.asarray(max_time, float),
+        times,
+        model=model,
+        solver=resolve_solver(solver),
+        max_steps=max_steps,
+        adjoint=adjoint,
+        root_finder=root_finder,
+    )
+
+
+def _check_edges(initial, env, rtol, atol, max_time):
+    check_range("simulation.rtol", rtol, low=0.0, high=1.0)
+    check_range("simulation.atol", atol, low=0.0)
+    check_range("simulation.max_time", max_time, low=0.0, unit="s")
+    env.atmosphere.check_altitude(env.ground_altitude, "simulation.ground_altitude")
+    env.atmosphere.check_altitude(initial.altitude, "initial.altitude")
+    if is_concrete((initial.altitude, env.ground_altitude)) and np.any(
+        np.asarray(initial.altitude) <= np.asarray(env.ground_altitude)
+    ):
+        raise ValueError(
+            f"initial.altitude = {initial.altitude} m is not valid: must be above the ground "
+            f"altitude {env.ground_altitude} m"
+        )
+
+
+def _output_times(saveat, max_time):
+    if saveat is None:
+        return None
+    if np.ndim(saveat) == 0:
+        check_range("simulation.output_step", saveat, low=0.0, unit="s")
+        count = int(np.floor(float(max_time) / float(saveat) + 1e-9)) + 1
+        return jnp.arange(count) * float(saveat)
+    times = jnp.asarray(saveat, float)
+    if is_concrete(times) and (np.any(np.diff(np.asarray(times)) < 0) or np.any(times < 0)):
+        raise ValueError("saveat times must be non-negative and non-decreasing")
+    return times
+
+
+def _phase_status(result):
+    """Status code of a diffrax solve that did not end on an event."""
+    return jnp.where(
+        result == diffrax.RESULTS.successful,
+        Status.MAX_TIME,
+        jnp.where(
+            result == diffrax.RESULTS.max_steps_reached, Status.MAX_STEPS, Status.SOLVER_FAILURE
+        ),
+    )
+
+
+@eqx.filter_jit
+def _simulate(
+    body,
+    initial,
+    env,
+    rtol,
+    atol,
+    max_time,
+    times,
+    *,
+    model,
+    solver,
+    max_steps,
+    adjoint,
+    root_finder,
+):
+    finite_initial = jnp.all(
+        jnp.stack([jnp.isfinite(jnp.asarray(x, float)) for x in jax.tree_util.tree_leaves(initial)])
+    )
+    physical = body.is_physical() & finite_initial
+    y0 = model.initial_state(body, initial, env)
+    t_end = jnp.where(physical, max_time, 0.0)  # a non-physical input is not integrated
+
+    def vector_field(t, y, args):
+        return model.vector_field(t, y, body, env)
+
+    def event(t, y, args, **kwargs):
+        """Ground contact, and while climbing (args) also the apogee (down-crossings of 0)."""
+        climbing = args
+        above_ground = model.altitude(t, y) - env.ground_altitude
+        return jnp.where(
+            climbing, jnp.minimum(above_ground, model.vertical_speed(t, y, env)), above_ground
+        )
+
+    def solve(t0, t1, y_start, climbing):
+        subs = [diffrax.SubSaveAt(t1=True)]
+        if times is not None:
+            subs.append(diffrax.SubSaveAt(ts=jnp.clip(times, t0, t1)))
+        return diffrax.diffeqsolve(
+            diffrax.ODETerm(vector_field),
+            solver,
+            t0,
+            t1,
+            None,
+            y_start,
+            args=climbing,
+            stepsize_controller=diffrax.PIDController(rtol=rtol, atol=atol),
+            event=diffrax.Event(event, root_finder, direction=False),
+            saveat=diffrax.SaveAt(subs=subs),
+            max_steps=max_steps,
+            adjoint=adjoint,
+            throw=False,
+        )
+
+    def phase(carry, climbing):
+        """The ascent (only if released climbing) until apogee or ground, then the descent.
+
+        Each phase reports a code: a `Status` (>= 0) if the fall ended in it, else _APOGEE or
+        _SKIPPED."""
+        t0, y_start, ended = carry
+        active = jnp.where(climbing, model.vertical_speed(0.0, y0, env) > 0, ~ended)
+        solution = solve(t0, jnp.where(active, t_end, t0), y_start, climbing)
+        t1 = solution.ts[0][-1]
+        y1 = jax.tree_util.tree_map(lambda leaf: leaf[-1], solution.ys[0])
+        on_ground = model.altitude(t1, y1) - env.ground_altitude <= jnp.abs(
+            model.vertical_speed(t1, y1, env)
+        )
+        code = jnp.where(
+            ~active,
+            _SKIPPED,
+            jnp.where(
+                solution.result == diffrax.RESULTS.event_occurred,
+                jnp.where(on_ground, Status.IMPACT, _APOGEE),
+                _phase_status(solution.result),
+            ),
+        )
+        saved = None if times is None else solution.ys[1]
+        return (t1, y1, ended | (code >= 0)), (t1, y1, code, saved)
+
+    (t_final, y_final, _), (t_ends, y_ends, codes, saved) = jax.lax.scan(
+        phase, (jnp.zeros(()), y0, jnp.zeros((), bool)), jnp.array([True, False])
+    )
+    reached_apogee = codes[0] == _APOGEE
+    t_apogee = jnp.where(reached_apogee, t_ends[0], 0.0)
+    y_apogee = jax.tree_util.tree_map(lambda leaf: leaf[0], y_ends)
+    apogee_altitude = jnp.where(
+        reached_apogee, model.altitude(t_apogee, y_apogee), initial.altitude
+    )
+    status = jnp.where(physical, jnp.where(codes[0] >= 0, codes[0], codes[1]), Status.NON_PHYSICAL)
+    left_atmosphere = env.atmosphere.out_of_range(apogee_altitude)
+    status = jnp.where(
+        (status == Status.IMPACT) & left_atmosphere, Status.OUT_OF_ATMOSPHERE, status
+    )
+
+    observe = lambda t, y: model.observables(t, y, body, env)  # noqa: E731
+    start, at_apogee, final = (
+        observe(0.0, y0),
+        observe(t_apogee, y_apogee),
+        observe(t_final, y_final),
+    )
+    gamma_change = wrap_angle(at_apogee["gamma"] - start["gamma"]) + wrap_angle(
+        final["gamma"] - at_apogee["gamma"]
+    )
+    alpha_change = final["theta"] - start["theta"] - gamma_change
+    speed = jnp.hypot(final["u"], final["w"])
+    impact = Impact(
+        time=t_final,
+        x=final["x"],
+        speed=speed,
+        airspeed=final["airspeed"],
+        flight_path_angle=jnp.arctan2(final["w"], final["u"]),
+        pitch_angle=wrap_angle(final["theta"]),
+        kinetic_energy=0.5 * body.mass * speed**2,
+        rotational_energy=0.5 * body.inertia * final["q"] ** 2,
+        apogee=apogee_altitude,
+        apogee_time=jnp.where(reached_apogee, t_apogee, 0.0),
+        alpha_change=alpha_change,
+        full_rotations=jnp.floor(jnp.abs(alpha_change) / (2 * jnp.pi)).astype(int),
+        status=status.astype(int),
+    )
+    trajectory = None
+    if times is not None:
+        ascent_samples = jax.tree_util.tree_map(lambda leaf: leaf[0], saved)
+        descent_samples = jax.tree_util.tree_map(lambda leaf: leaf[1], saved)
+        trajectory = _trajectory(
+            times, ascent_samples, descent_samples, t_apogee, t_final, y_final, initial, observe
+        )
+    return Flight(impact=impact, trajectory=trajectory)
+
+
+def _trajectory(times, ascent_ys, descent_ys, t_apogee, t_final, y_final, initial, observe):
+    """Merge the two phases' samples, append the impact point, derive the observables."""
+    in_ascent = times <= t_apogee
+    samples = jax.tree_util.tree_map(lambda a, d: jnp.where(in_ascent, a, d), ascent_ys, descent_ys)
+    samples = jax.tree_util.tree_map(lambda s, f: jnp.concatenate([s, f[None]]), samples, y_final)
+    t = jnp.concatenate([times, t_final[None]])
+    valid = jnp.concatenate([times < t_final, jnp.ones(1, bool)])
+    obs = jax.vmap(observe)(t, samples)
+    final = jax.tree_util.tree_map(lambda column: column[-1], obs)
+    obs = {k: jnp.where(valid, v, final[k]) for k, v in obs.items()}
+    gamma = unwrap_series(obs["gamma"], initial.flight_path_angle)
+    alpha = obs["theta"] - gamma
+    return Trajectory(
+        t=t,
+        valid=valid,
+        x=obs["x"],
+        z=obs["z"],
+        u=obs["u"],
+        w=obs["w"],
+        airspeed=obs["airspeed"],
+        gamma=gamma,
+        gamma_wrapped=obs["gamma"],
+        theta=obs["theta"],
+        q=obs["q"],
+        alpha=alpha,
+        alpha_wrapped=wrap_angle(alpha),
+        density=obs["density"],
+        state=samples,
+    )

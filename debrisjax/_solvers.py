@@ -1,0 +1,25 @@
+"""The diffrax solvers selectable by name."""
+
+import diffrax
+
+SOLVERS = {
+    "tsit5": diffrax.Tsit5,
+    "dopri5": diffrax.Dopri5,
+    "dopri8": diffrax.Dopri8,
+    "kvaerno3": diffrax.Kvaerno3,
+    "kvaerno4": diffrax.Kvaerno4,
+    "kvaerno5": diffrax.Kvaerno5,
+}
+"""Name -> solver class. Tsit5/Dopri5/Dopri8 are explicit; Kvaerno* are stiff (ESDIRK)."""
+
+
+def resolve_solver(solver) -> diffrax.AbstractSolver:
+    """A diffrax solver from a name in `SOLVERS` or an existing solver instance."""
+    if isinstance(solver, diffrax.AbstractSolver):
+        return solver
+    if isinstance(solver, str) and solver.lower() in SOLVERS:
+        return SOLVERS[solver.lower()]()
+    raise ValueError(
+        f"simulation.solver = {solver!r} is not valid: must be one of {sorted(SOLVERS)}"
+        " or a diffrax.AbstractSolver"
+    )

@@ -1,0 +1,59 @@
+"""Horizontal wind profiles W(Z) [m/s], positive toward +X (downrange)."""
+
+import abc
+
+import equinox as eqx
+import jax.numpy as jnp
+import numpy as np
+from jaxtyping import Array, ArrayLike, Float
+
+from ._validation import check_range, is_concrete
+
+
+class AbstractWind(eqx.Module):
+    """Horizontal wind speed W as a function of altitude Z [m]."""
+
+    @abc.abstractmethod
+    def __call__(self, z: ArrayLike) -> Float[Array, "..."]:
+        """W(Z) [m/s]."""
+
+
+class ConstantWind(AbstractWind):
+    """The same wind W at every altitude (W = 0: still air)."""
+
+    speed: float | Array = 0.0
+
+    def __check_init__(self):
+        check_range("wind.speed", self.speed, unit="m/s")
+
+    def __call__(self, z: ArrayLike) -> Float[Array, "..."]:
+        return self.speed + 0.0 * jnp.asarray(z)
+
+
+class ProfileWind(AbstractWind):
+    """Wind interpolated linearly in altitude between tabulated points.
+
+    Outside the table the end values hold (W is constant beyond the first and last altitude):
+    `covers(z)` tells whether an altitude lies inside the table, so callers can warn.
+    """
+
+    altitudes: Float[Array, " n"]
+    speeds: Float[Array, " n"]
+
+    def __check_init__(self):
+        if not is_concrete(self.altitudes):
+            return
+        altitudes = np.asarray(self.altitudes, dtype=float)
+        if altitudes.ndim != 1 or altitudes.size < 2:
+            raise ValueError(f"wind.profile needs at least 2 altitudes, got {altitudes.size}")
+        if np.any(np.diff(altitudes) <= 0):
+            raise ValueError("wind.profile altitudes must be strictly increasing")
+        check_range("wind.profile.altitude", altitudes, unit="m")
+        check_range("wind.profile.speed", self.speeds, unit="m/s")
+
+    def covers(self, z: ArrayLike) -> Array:
+        """True where `z` [m] lies inside the tabulated altitudes."""
+        return (z >= self.altitudes[0]) & (z <= self.altitudes[-1])
+
+    def __call__(self, z: ArrayLike) -> Float[Array, "..."]:
+        return jnp.interp(z, self.altitudes, self.speeds)

@@ -1,0 +1,6 @@
+"""Atmosphere models: density, pressure, temperature and speed of sound against altitude."""
+
+from ._abstract import AbstractAtmosphere as AbstractAtmosphere
+from ._simple import ConstantDensity as ConstantDensity
+from ._simple import Exponential as Exponential
+from ._ussa76 import USSA76 as USSA76

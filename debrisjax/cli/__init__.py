@@ -1,0 +1,3 @@
+"""The `debrisjax` command line."""
+
+from ._main import main as main

@@ -1,0 +1,160 @@
+"""The `debrisjax` command line: `simulate [CONFIG] --out DIR`, `validate CONFIG`, `--version`.
+
+Exit codes: 0 success, 1 the simulation ended without impact (status printed), 2 config or
+usage error (one `error: ...` line on stderr, no traceback).
+"""
+
+import os
+
+# Before jax/equinox are imported: with equinox's default EQX_ON_ERROR=raise the compiled solve
+# holds a host callback and JAX's persistent compilation cache never takes effect.
+os.environ.setdefault("EQX_ON_ERROR", "nan")
+
+import argparse  # noqa: E402
+import importlib.metadata  # noqa: E402
+import pathlib  # noqa: E402
+import sys  # noqa: E402
+import tomllib  # noqa: E402
+
+CACHE_ENV = "DEBRISJAX_CACHE_DIR"
+"""Environment variable overriding the folder of the persistent compilation cache."""
+
+
+def _version() -> str:
+    try:
+        return importlib.metadata.version("debrisjax")
+    except importlib.metadata.PackageNotFoundError:
+        from debrisjax import __version__
+
+        return __version__
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="debrisjax", description="Simulate the tumbling fall of rocket debris."
+    )
+    parser.add_argument("--version", action="version", version=f"debrisjax {_version()}")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    sim = commands.add_parser("simulate", help="simulate a scenario and write its results")
+    sim.add_argument(
+        "config",
+        nargs="?",
+        type=pathlib.Path,
+        help="TOML scenario file (default: the built-in example)",
+    )
+    sim.add_argument(
+        "--out",
+        type=pathlib.Path,
+        default=pathlib.Path("debrisjax-out"),
+        metavar="DIR",
+        help="output folder (default: %(default)s)",
+    )
+    sim.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
+    check = commands.add_parser("validate", help="check a scenario file, print its SI values")
+    check.add_argument("config", type=pathlib.Path, help="TOML scenario file")
+    return parser
+
+
+def _enable_compilation_cache() -> None:
+    """Turn on JAX's persistent compilation cache, so that warm starts skip XLA compilation:
+    in $DEBRISJAX_CACHE_DIR if set, else in a folder JAX was already given, else in
+    ~/.cache/debrisjax/jax (under $XDG_CACHE_HOME if set)."""
+    import jax
+
+    _errors_as_nan()
+    folder = os.environ.get(CACHE_ENV)
+    if not folder and jax.config.jax_compilation_cache_dir:
+        return
+    folder = folder or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "debrisjax", "jax"
+    )
+    jax.config.update("jax_compilation_cache_dir", folder)
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
+    jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
+
+
+def _errors_as_nan() -> None:
+    """`debrisjax.cli` is imported after `debrisjax`, hence after equinox read EQX_ON_ERROR:
+    if the user set no EQX_ON_ERROR and equinox took its default, switch it to 'nan'."""
+    import equinox._errors as eqx_errors
+
+    if os.environ.get("EQX_ON_ERROR") == "nan" and eqx_errors.EQX_ON_ERROR == "raise":
+        eqx_errors.EQX_ON_ERROR = "nan"
+
+
+def _fail(message: str) -> int:
+    print(f"error: {message}", file=sys.stderr)
+    return 2
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line with `argv` (default `sys.argv[1:]`); returns the exit code."""
+    try:
+        args = _parser().parse_args(argv)
+    except SystemExit as exc:  # --help, --version and usage errors
+        return exc.code if isinstance(exc.code, int) else 2
+    _enable_compilation_cache()
+    from debrisjax.io import ConfigError
+
+    try:
+        return _simulate(args) if args.command == "simulate" else _validate(args)
+    except ConfigError as exc:
+        return _fail(str(exc))
+    except (FileNotFoundError, tomllib.TOMLDecodeError, ValueError) as exc:
+        return _fail(str(exc))
+    except BrokenPipeError:  # e.g. `debrisjax validate x.toml | head`
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except OSError as exc:
+        return _fail(f"cannot write the results: {exc}")
+
+
+def _validate(args) -> int:
+    from debrisjax.io import load_scenario
+
+    scenario = load_scenario(args.config)
+    print(f"OK: {scenario.name}")
+    for key, value in _flatten(scenario.resolved):
+        unit = scenario.units.get(key, "")
+        print(f"  {key} = {value!r}{f' {unit}' if unit else ''}")
+    return 0
+
+
+def _flatten(table: dict, prefix: str = ""):
+    for key, value in table.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict):
+            yield from _flatten(value, f"{path}.")
+        else:
+            yield path, value
+
+
+def _simulate(args) -> int:
+    from debrisjax import impact_summary
+    from debrisjax.io import load_scenario, write_summary_json, write_trajectory_csv
+
+    scenario = load_scenario(args.config)
+    args.out.mkdir(parents=True, exist_ok=True)  # fail before the simulation, not after
+    flight = scenario.simulate()
+    summary = impact_summary(flight.impact)
+    paths = [
+        write_summary_json(args.out / "summary.json", flight, scenario),
+        write_trajectory_csv(args.out / "trajectory.csv", flight.trajectory),
+    ]
+    if not args.no_plots:
+        from debrisjax.plotting import plot_flight
+
+        paths += plot_flight(flight.trajectory, args.out)
+    print(f"{scenario.name}: status {summary['status']}")
+    print(f"  impact time   {summary['impact_time_s']:.3f} s")
+    print(f"  range         {summary['impact_x_m'] / 1e3:.4f} km")
+    print(f"  impact speed  {summary['impact_speed_mps']:.2f} m/s")
+    print(f"  apogee        {summary['apogee_m'] / 1e3:.4f} km")
+    print(f"  regime        {summary['regime']} ({summary['full_rotations']} full rotations)")
+    print("wrote:")
+    for path in paths:
+        print(f"  {path}")
+    if summary["status"] != "impact":
+        print(f"simulation failed: status {summary['status']} (no ground impact)", file=sys.stderr)
+        return 1
+    return 0

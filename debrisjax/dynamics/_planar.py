@@ -1,0 +1,97 @@
+"""The exact planar rigid-body model (MODEL.md section 2): inertial velocity state."""
+
+import equinox as eqx
+import jax.numpy as jnp
+from jaxtyping import Array
+
+from .._body import Body
+from .._environment import Environment
+from .._initial import InitialConditions
+from ._abstract import AbstractModel
+from ._safe import safe_atan2, safe_norm
+
+
+class PlanarState(eqx.Module):
+    """Position X, Z [m], inertial velocity u, w [m/s], pitch angle theta [rad] (unwrapped)
+    and pitch rate q [rad/s]. Each a scalar: structure of arrays under vmap."""
+
+    x: Array
+    z: Array
+    u: Array
+    w: Array
+    theta: Array
+    q: Array
+
+
+def _air_relative(state: PlanarState, env: Environment):
+    """Air-relative velocity (u - W(Z), w) [m/s] and airspeed V [m/s]."""
+    u_air = state.u - env.wind(state.z)
+    return u_air, state.w, safe_norm(u_air, state.w)
+
+
+def angle_of_attack(theta, u_air, w):
+    """alpha = theta - gamma wrapped to (-pi, pi], from the body axis (cos theta, sin theta)
+    and the air-relative velocity, without forming gamma (finite gradients at V = 0)."""
+    sin_part = u_air * jnp.sin(theta) - w * jnp.cos(theta)
+    cos_part = u_air * jnp.cos(theta) + w * jnp.sin(theta)
+    return safe_atan2(sin_part, cos_part)
+
+
+class PlanarModel(AbstractModel):
+    """m du/dt = -D cos(gamma) - L sin(gamma), m dw/dt = -D sin(gamma) + L cos(gamma) - m g,
+    I dq/dt = M, written with the air-relative velocity components so that nothing divides
+    by the airspeed V: D cos(gamma) = 1/2 rho S C_D V (u - W), etc. See docs/model.md."""
+
+    def initial_state(self, body: Body, initial: InitialConditions, env: Environment):
+        speed, gamma = initial.speed, initial.flight_path_angle
+        return PlanarState(
+            x=jnp.asarray(initial.x, float),
+            z=jnp.asarray(initial.altitude, float),
+            u=env.wind(initial.altitude) + speed * jnp.cos(gamma),
+            w=speed * jnp.sin(gamma),
+            theta=gamma + initial.angle_of_attack,
+            q=jnp.asarray(initial.pitch_rate, float),
+        )
+
+    def vector_field(self, t, state: PlanarState, body: Body, env: Environment):
+        u_air, w_air, airspeed = _air_relative(state, env)
+        alpha = angle_of_attack(state.theta, u_air, w_air)
+        c_l, c_d, c_m = body.aero.coefficients(alpha)
+        rho = env.atmosphere.density(state.z)
+        half_rho_s_v = 0.5 * rho * body.reference_area * airspeed
+        force_x = half_rho_s_v * (-c_d * u_air - c_l * w_air)
+        force_z = half_rho_s_v * (-c_d * w_air + c_l * u_air)
+        moment = (
+            half_rho_s_v
+            * body.length
+            * (airspeed * c_m + body.aero.CMq * state.q * body.length / 2.0)
+        )
+        return PlanarState(
+            x=state.u,
+            z=state.w,
+            u=force_x / body.mass,
+            w=force_z / body.mass - env.gravity(state.z),
+            theta=state.q,
+            q=moment / body.inertia,
+        )
+
+    def observables(self, t, state: PlanarState, body: Body, env: Environment):
+        u_air, w_air, airspeed = _air_relative(state, env)
+        return dict(
+            x=state.x,
+            z=state.z,
+            u=state.u,
+            w=state.w,
+            airspeed=airspeed,
+            gamma=safe_atan2(w_air, u_air),
+            theta=state.theta,
+            q=state.q,
+            alpha=angle_of_attack(state.theta, u_air, w_air),
+            density=env.atmosphere.density(state.z),
+        )
+
+    def altitude(self, t, state: PlanarState):
+        return state.z
+
+    def vertical_speed(self, t, state: PlanarState, env: Environment):
+        return state.w

@@ -1,0 +1,216 @@
+"""Scenarios from TOML config files: every value checked, units converted to SI, defaults filled.
+
+Schema (a plain number is SI; a string carries units, e.g. "10 km", "30 deg"):
+
+    name                      optional; default body.name, else the file's stem
+    [body]        name, mass, length, radius, reference_area (default pi r^2), inertia (default
+                  solid cylinder), cp_cm_distance d [m] (default 0)
+    [body.aero]   model = "full_circle" (CD0, CL_alpha, CW, CM_alpha, CMq = 0)
+                        | "linear" (CD0, CL_alpha, CM_alpha, CMq = 0)
+                        | "table" (table: CSV path relative to the config's folder, CMq = 0)
+                        | "constant" (CD)
+                  CL_alpha, CM_alpha per radian (or with units: "0.035 /deg"); CM_alpha may be
+                  left out when body.cp_cm_distance is given: CM_alpha = -CL_alpha d / l
+    [initial]     x = 0, altitude, speed, flight_path_angle, angle_of_attack, pitch_rate = 0
+    [atmosphere]  model = "ussa76" (default) | "constant" (density)
+                        | "exponential" (density at z = 0, scale_height)
+    [wind]        speed (constant, default 0) or profile (CSV: altitude [m], speed [m/s])
+    [simulation]  model = "planar", solver = "tsit5", rtol = 1e-8, atol = 1e-8,
+                  max_time = "1 h", output_step = "0.1 s", gravity = "constant" | "inverse_square",
+                  ground_altitude = 0, max_steps = 65536
+"""
+
+import dataclasses
+import importlib.resources
+import pathlib
+import tomllib
+
+from .. import (
+    SOLVERS,
+    AbstractAtmosphere,
+    AbstractGravity,
+    AbstractWind,
+    Body,
+    Flight,
+    InitialConditions,
+    PlanarModel,
+    simulate,
+)
+from ._errors import ConfigError
+from ._schema import Reader, core_errors
+from ._sections import GRAVITY, read_atmosphere, read_body, read_initial, read_wind
+
+TOP_KEYS = ("name", "body", "initial", "atmosphere", "wind", "simulation")
+SIMULATION_KEYS = (
+    "model",
+    "solver",
+    "rtol",
+    "atol",
+    "max_time",
+    "output_step",
+    "gravity",
+    "ground_altitude",
+    "max_steps",
+)
+MODELS = {"planar": PlanarModel}
+MAX_OUTPUT_SAMPLES = 1_000_000
+"""Most output times (max_time / output_step + 1) a scenario may request."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Scenario:
+    """A fully checked simulation set-up, in SI units.
+
+    `resolved` is the whole config with defaults filled and every quantity in SI (m, kg, s,
+    rad, rad/s, kg/m^3): JSON-serialisable, and itself a valid config. `units` maps each
+    resolved key path (e.g. 'initial.altitude') to its SI unit ('' if dimensionless).
+    """
+
+    name: str
+    body: Body
+    initial: InitialConditions
+    atmosphere: AbstractAtmosphere
+    wind: AbstractWind
+    gravity: AbstractGravity
+    ground_altitude: float
+    solver: str
+    rtol: float
+    atol: float
+    max_time: float
+    output_step: float
+    model: str
+    max_steps: int
+    resolved: dict
+    units: dict = dataclasses.field(default_factory=dict)
+
+    def simulate(self) -> Flight:
+        """Run `debrisjax.simulate`, sampling the trajectory every `output_step` [s]."""
+        with core_errors("simulation"):
+            return simulate(
+                self.body,
+                self.initial,
+                atmosphere=self.atmosphere,
+                wind=self.wind,
+                gravity=self.gravity,
+                ground_altitude=self.ground_altitude,
+                model=MODELS[self.model](),
+                solver=self.solver,
+                rtol=self.rtol,
+                atol=self.atol,
+                max_time=self.max_time,
+                saveat=self.output_step,
+                max_steps=self.max_steps,
+            )
+
+
+def default_config_path() -> pathlib.Path:
+    """The built-in example: a tumbling sounding-rocket upper stage released at 10 km."""
+    return pathlib.Path(str(importlib.resources.files("debrisjax") / "examples" / "default.toml"))
+
+
+def load_scenario(path=None) -> Scenario:
+    """A `Scenario` from a TOML file (`None`: the built-in default example). Raises
+    `ConfigError` for a missing file, TOML syntax errors and every invalid value."""
+    path = default_config_path() if path is None else pathlib.Path(path)
+    try:
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: config file not found") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the config file: {exc.strerror}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{path}: invalid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: not a UTF-8 text file: {exc}") from None
+    return scenario_from_dict(data, path.resolve().parent, default_name=path.stem)
+
+
+def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenario") -> Scenario:
+    """A `Scenario` from a parsed config; relative file paths are taken from `base_dir`."""
+    reader = Reader(pathlib.Path(base_dir))
+    reader.table(data, "", TOP_KEYS, required=("body", "initial"))
+    body, body_resolved = read_body(reader, data["body"])
+    initial, initial_resolved = read_initial(reader, data["initial"])
+    atmosphere, atmosphere_resolved = read_atmosphere(reader, data.get("atmosphere", {}))
+    wind, wind_resolved = read_wind(reader, data.get("wind", {}))
+    sim = _read_simulation(reader, data.get("simulation", {}))
+    _check_altitudes(atmosphere, initial.altitude, sim["ground_altitude"])
+    body_name = data["body"].get("name", default_name)
+    name = reader.string(data, "", "name", body_name)
+    resolved = {
+        "name": name,
+        "body": body_resolved,
+        "initial": initial_resolved,
+        "atmosphere": atmosphere_resolved,
+        "wind": wind_resolved,
+        "simulation": sim,
+    }
+    return Scenario(
+        name=name,
+        body=body,
+        initial=initial,
+        atmosphere=atmosphere,
+        wind=wind,
+        gravity=GRAVITY[sim["gravity"]](),
+        ground_altitude=sim["ground_altitude"],
+        solver=sim["solver"],
+        rtol=sim["rtol"],
+        atol=sim["atol"],
+        max_time=sim["max_time"],
+        output_step=sim["output_step"],
+        model=sim["model"],
+        max_steps=sim["max_steps"],
+        resolved=resolved,
+        units=dict(reader.units),
+    )
+
+
+def _read_simulation(reader: Reader, data) -> dict:
+    """[simulation] -> its resolved table."""
+    t = reader.table(data, "simulation", SIMULATION_KEYS)
+    p = "simulation"
+    sim = {
+        "model": reader.choice(t, p, "model", tuple(MODELS), "planar"),
+        "solver": reader.choice(t, p, "solver", tuple(SOLVERS), "tsit5"),
+        "rtol": reader.quantity(t, p, "rtol", "dimensionless", 1e-8),
+        "atol": reader.quantity(t, p, "atol", "dimensionless", 1e-8),
+        "max_time": reader.quantity(t, p, "max_time", "time", 3600.0),
+        "output_step": reader.quantity(t, p, "output_step", "time", 0.1),
+        "gravity": reader.choice(t, p, "gravity", tuple(GRAVITY), "constant"),
+        "ground_altitude": reader.quantity(t, p, "ground_altitude", "length", 0.0),
+        "max_steps": reader.integer(t, p, "max_steps", 65536),
+    }
+    for key, high in [("rtol", 1.0), ("atol", float("inf"))]:
+        if not 0.0 < sim[key] <= high:
+            raise ConfigError(
+                f"simulation.{key} = {sim[key]!r}: must be in (0, {high:g}]",
+                key=f"simulation.{key}",
+            )
+    for key in ("max_time", "output_step"):
+        if sim[key] <= 0.0:
+            raise ConfigError(
+                f"simulation.{key} = {sim[key]!r} s: must be positive", key=f"simulation.{key}"
+            )
+    if sim["max_time"] / sim["output_step"] + 1 > MAX_OUTPUT_SAMPLES:
+        raise ConfigError(
+            f"simulation.output_step = {sim['output_step']!r} s: gives more than "
+            f"{MAX_OUTPUT_SAMPLES} samples over max_time = {sim['max_time']!r} s; "
+            "raise output_step or lower max_time",
+            key="simulation.output_step",
+        )
+    return sim
+
+
+def _check_altitudes(atmosphere, altitude: float, ground: float) -> None:
+    """The release and the ground must lie inside the atmosphere, the release above ground."""
+    with core_errors("simulation.ground_altitude"):
+        atmosphere.check_altitude(ground, "simulation.ground_altitude")
+    with core_errors("initial.altitude"):
+        atmosphere.check_altitude(altitude, "initial.altitude")
+    if not altitude > ground:
+        raise ConfigError(
+            f"initial.altitude = {altitude!r} m: must be above simulation.ground_altitude = "
+            f"{ground!r} m",
+            key="initial.altitude",
+        )

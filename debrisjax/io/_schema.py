@@ -1,0 +1,124 @@
+"""Reading one config table with checks that name the full key path (e.g. `body.aero.CD0`)."""
+
+import contextlib
+import difflib
+import pathlib
+import re
+
+from ._errors import ConfigError
+from ._units import DIMENSIONS, allowed, parse_quantity
+
+REQUIRED = object()
+"""Default marking a key that must be given."""
+
+_KEY_AT_START = re.compile(r"([A-Za-z_]\w*(?:\.\w+)+)\b")
+
+
+def join(path: str, key: str) -> str:
+    """The key path of `key` inside the table at `path` ('' is the top level)."""
+    return f"{path}.{key}" if path else key
+
+
+def suggestion(key: str, known) -> str:
+    """' (did you mean 'X'?)' for the closest known key, case-insensitively, or ''."""
+    lower = {name.lower(): name for name in known}
+    match = difflib.get_close_matches(key.lower(), list(lower), n=1, cutoff=0.6)
+    return f" (did you mean '{lower[match[0]]}'?)" if match else ""
+
+
+@contextlib.contextmanager
+def core_errors(key: str):
+    """Re-raise a core `ValueError` as `ConfigError`, keeping its message (which names the
+    field); `key` is the fallback key path, prefixed when the message names none."""
+    try:
+        yield
+    except ConfigError:
+        raise
+    except ValueError as exc:
+        message = str(exc)
+        found = _KEY_AT_START.match(message)
+        if found is None:
+            message = f"{key}: {message}"
+        raise ConfigError(message, key=found.group(1) if found else key) from exc
+
+
+class Reader:
+    """Reads values out of config tables; `base_dir` resolves relative file paths, `units`
+    collects the SI unit of every resolved quantity by key path."""
+
+    def __init__(self, base_dir: pathlib.Path):
+        self.base_dir = pathlib.Path(base_dir)
+        self.units: dict[str, str] = {}
+
+    def table(self, data, path: str, keys, *, required=(), context: str = "") -> dict:
+        """`data` checked to be a table whose keys are all in `keys` and include `required`."""
+        if not isinstance(data, dict):
+            raise ConfigError(f"{path} = {data!r}: expected a table ([{path}])", key=path)
+        where = f"in [{path}]" if path else "at the top level"
+        for key in data:
+            if key not in keys:
+                raise ConfigError(
+                    f"{join(path, key)} is not a known key{suggestion(key, keys)}; allowed "
+                    f"{where}{context}: {', '.join(keys)}",
+                    key=join(path, key),
+                )
+        for key in required:
+            if key not in data:
+                raise ConfigError(
+                    f"{join(path, key)} is missing (required {where}{context})", key=join(path, key)
+                )
+        return data
+
+    def quantity(self, table: dict, path: str, key: str, dimension: str, default=REQUIRED):
+        """The SI magnitude of `table[key]` (a number or a string with units), or `default`."""
+        full = join(path, key)
+        if key not in table:
+            if default is REQUIRED:
+                raise ConfigError(f"{full} is missing: {allowed(dimension)}", key=full)
+            value = default
+        else:
+            value = parse_quantity(table[key], dimension, full)
+        self.units[full] = DIMENSIONS[dimension].si
+        return value
+
+    def choice(self, table: dict, path: str, key: str, choices, default=REQUIRED) -> str:
+        """`table[key]`, which must be one of the strings `choices`, or `default`."""
+        full = join(path, key)
+        options = ", ".join(repr(c) for c in choices)
+        if key not in table:
+            if default is REQUIRED:
+                raise ConfigError(f"{full} is missing: expected one of {options}", key=full)
+            return default
+        value = table[key]
+        if not isinstance(value, str) or value not in choices:
+            hint = suggestion(value, choices) if isinstance(value, str) else ""
+            raise ConfigError(f"{full} = {value!r}: expected one of {options}{hint}", key=full)
+        return value
+
+    def string(self, table: dict, path: str, key: str, default=REQUIRED) -> str:
+        """`table[key]`, which must be a string, or `default`."""
+        full = join(path, key)
+        if key not in table:
+            if default is REQUIRED:
+                raise ConfigError(f"{full} is missing: expected a string", key=full)
+            return default
+        if not isinstance(table[key], str):
+            raise ConfigError(f"{full} = {table[key]!r}: expected a string", key=full)
+        return table[key]
+
+    def integer(self, table: dict, path: str, key: str, default: int, low: int = 1) -> int:
+        """`table[key]`, an integer >= `low`, or `default`."""
+        full = join(path, key)
+        value = table.get(key, default)
+        if isinstance(value, bool) or not isinstance(value, int) or value < low:
+            raise ConfigError(f"{full} = {value!r}: expected an integer >= {low}", key=full)
+        return value
+
+    def file(self, table: dict, path: str, key: str) -> pathlib.Path:
+        """`table[key]`, a path to an existing file, relative to `base_dir` unless absolute."""
+        full = join(path, key)
+        raw = self.string(table, path, key)
+        target = (self.base_dir / pathlib.Path(raw).expanduser()).resolve()
+        if not target.is_file():
+            raise ConfigError(f"{full} = {raw!r}: file not found: {target}", key=full)
+        return target

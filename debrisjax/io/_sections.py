@@ -1,0 +1,212 @@
+"""Builders of the config sections: each returns the core object and its resolved table (SI)."""
+
+import csv
+import pathlib
+
+import jax.numpy as jnp
+import numpy as np
+
+from .. import (
+    USSA76,
+    Body,
+    ConstantDensity,
+    ConstantDragAero,
+    ConstantGravity,
+    ConstantWind,
+    Exponential,
+    FullCircleAero,
+    InitialConditions,
+    InverseSquareGravity,
+    LinearAero,
+    ProfileWind,
+    TabulatedAero,
+)
+from ._errors import ConfigError
+from ._schema import REQUIRED, Reader, core_errors
+
+BODY_KEYS = (
+    "name",
+    "mass",
+    "length",
+    "radius",
+    "reference_area",
+    "inertia",
+    "cp_cm_distance",
+    "aero",
+)
+AERO_KEYS = {
+    "full_circle": ("CD0", "CL_alpha", "CW", "CM_alpha", "CMq"),
+    "linear": ("CD0", "CL_alpha", "CM_alpha", "CMq"),
+    "table": ("table", "CMq"),
+    "constant": ("CD",),
+}
+_AERO_DIMENSIONS = {"CL_alpha": "per_angle", "CM_alpha": "per_angle"}
+INITIAL_KEYS = {
+    "x": "length",
+    "altitude": "length",
+    "speed": "speed",
+    "flight_path_angle": "angle",
+    "angle_of_attack": "angle",
+    "pitch_rate": "angular_rate",
+}
+ATMOSPHERE_KEYS = {
+    "ussa76": (),
+    "constant": ("density",),
+    "exponential": ("density", "scale_height"),
+}
+_AERO_MODELS = {"full_circle": FullCircleAero, "linear": LinearAero, "constant": ConstantDragAero}
+GRAVITY = {"constant": ConstantGravity, "inverse_square": InverseSquareGravity}
+
+
+def read_body(reader: Reader, data) -> tuple[Body, dict]:
+    """[body] and [body.aero] -> (`Body`, resolved table)."""
+    t = reader.table(data, "body", BODY_KEYS, required=("aero",))
+    q = lambda key, dim, default=REQUIRED: reader.quantity(t, "body", key, dim, default)  # noqa: E731
+    mass, length, radius = q("mass", "mass"), q("length", "length"), q("radius", "length")
+    area, inertia = q("reference_area", "area", None), q("inertia", "inertia", None)
+    d = q("cp_cm_distance", "length", None)
+    aero, aero_resolved = read_aero(reader, t["aero"], d, length)
+    with core_errors("body"):
+        body = Body(
+            mass,
+            length,
+            radius,
+            aero,
+            reference_area=area,
+            inertia=inertia,
+            cp_cm_distance=0.0 if d is None else d,
+        )
+    resolved = {
+        "name": reader.string(t, "body", "name", "body"),
+        "mass": mass,
+        "length": length,
+        "radius": radius,
+        "reference_area": float(body.reference_area),
+        "inertia": float(body.inertia),
+        "cp_cm_distance": float(body.cp_cm_distance),
+        "aero": aero_resolved,
+    }
+    return body, resolved
+
+
+def read_aero(reader: Reader, data, cp_cm_distance, length):
+    """[body.aero] -> (aero model, resolved table). CM_alpha may come from body.cp_cm_distance
+    d: CM_alpha = -CL_alpha d / l."""
+    path = "body.aero"
+    if not isinstance(data, dict):
+        reader.table(data, path, ())  # raises: not a table
+    model = reader.choice(data, path, "model", tuple(AERO_KEYS))
+    keys = AERO_KEYS[model]
+    t = reader.table(data, path, ("model", *keys), context=f" for model '{model}'")
+    if model == "table":
+        csv_path = reader.file(t, path, "table")
+        CMq = reader.quantity(t, path, "CMq", "dimensionless", 0.0)
+        try:
+            aero = TabulatedAero.from_csv(csv_path, CMq=CMq)
+        except ValueError as exc:
+            if str(exc).startswith(f"{path}.CMq"):
+                raise ConfigError(str(exc), key=f"{path}.CMq") from exc
+            raise ConfigError(f"{path}.table = {t['table']!r}: {exc}", key=f"{path}.table") from exc
+        return aero, {"model": model, "table": str(csv_path), "CMq": CMq}
+    optional = {"CMq": 0.0, "CM_alpha": None}
+    values = {
+        key: reader.quantity(
+            t, path, key, _AERO_DIMENSIONS.get(key, "dimensionless"), optional.get(key, REQUIRED)
+        )
+        for key in keys
+    }
+    if "CM_alpha" in values and values["CM_alpha"] is None:
+        if cp_cm_distance is None:
+            raise ConfigError(
+                f"{path}.CM_alpha is missing: expected a slope per angle (e.g. -0.1 per rad), "
+                "or give body.cp_cm_distance (then CM_alpha = -CL_alpha d / l)",
+                key=f"{path}.CM_alpha",
+            )
+    with core_errors(path):
+        if model == "full_circle" and values["CM_alpha"] is None:
+            del values["CM_alpha"]
+            aero = FullCircleAero.from_cp_cm_distance(
+                **values, cp_cm_distance=cp_cm_distance, length=length
+            )
+            values["CM_alpha"] = aero.CM_alpha
+        elif model == "linear" and values["CM_alpha"] is None:
+            values["CM_alpha"] = -values["CL_alpha"] * cp_cm_distance / length
+            aero = LinearAero(**values)
+        else:
+            aero = _AERO_MODELS[model](**values)
+    return aero, {"model": model, **{key: float(value) for key, value in values.items()}}
+
+
+def read_initial(reader: Reader, data) -> tuple[InitialConditions, dict]:
+    """[initial] -> (`InitialConditions`, resolved table)."""
+    required = ("altitude", "speed", "flight_path_angle", "angle_of_attack")
+    t = reader.table(data, "initial", tuple(INITIAL_KEYS))
+    values = {
+        key: reader.quantity(t, "initial", key, dim, REQUIRED if key in required else 0.0)
+        for key, dim in INITIAL_KEYS.items()
+    }
+    with core_errors("initial"):
+        return InitialConditions(**values), values
+
+
+def read_atmosphere(reader: Reader, data):
+    """[atmosphere] (default: USSA76) -> (atmosphere model, resolved table)."""
+    if not isinstance(data, dict):
+        reader.table(data, "atmosphere", ())  # raises: not a table
+    model = reader.choice(data, "atmosphere", "model", tuple(ATMOSPHERE_KEYS), "ussa76")
+    keys = ATMOSPHERE_KEYS[model]
+    t = reader.table(data, "atmosphere", ("model", *keys), context=f" for model '{model}'")
+    values = {"density": reader.quantity(t, "atmosphere", "density", "density")} if keys else {}
+    if "scale_height" in keys:
+        values["scale_height"] = reader.quantity(t, "atmosphere", "scale_height", "length")
+    with core_errors("atmosphere"):
+        if model == "ussa76":
+            atmosphere = USSA76()
+        elif model == "constant":
+            atmosphere = ConstantDensity(values["density"])
+        else:
+            atmosphere = Exponential(values["density"], values["scale_height"])
+    return atmosphere, {"model": model, **values}
+
+
+def read_wind(reader: Reader, data):
+    """[wind] (default: still air) -> (wind model, resolved table)."""
+    t = reader.table(data, "wind", ("speed", "profile"))
+    if "speed" in t and "profile" in t:
+        raise ConfigError("wind: give either wind.speed or wind.profile, not both", key="wind")
+    if "profile" in t:
+        path = reader.file(t, "wind", "profile")
+        altitudes, speeds = read_profile_csv(path, t["profile"])
+        with core_errors("wind.profile"):
+            wind = ProfileWind(jnp.asarray(altitudes), jnp.asarray(speeds))
+        return wind, {"profile": str(path)}
+    speed = reader.quantity(t, "wind", "speed", "speed", 0.0)
+    with core_errors("wind"):
+        return ConstantWind(speed), {"speed": speed}
+
+
+def read_profile_csv(path: pathlib.Path, raw: str) -> tuple[np.ndarray, np.ndarray]:
+    """Columns `altitude` [m] and `speed` [m/s] of a wind-profile CSV ('#' lines skipped)."""
+    where = f"wind.profile = {raw!r}: {path}"
+    lines = [
+        (n, line)
+        for n, line in enumerate(path.read_text().splitlines(), start=1)
+        if line.strip() and not line.lstrip().startswith("#")
+    ]
+    rows = list(csv.reader(line for _, line in lines))
+    header = [name.strip() for name in rows[0]] if rows else []
+    if "altitude" not in header or "speed" not in header:
+        raise ConfigError(
+            f"{where}: header row must name the columns altitude, speed (got {header})",
+            key="wind.profile",
+        )
+    columns = {name: [] for name in ("altitude", "speed")}
+    for (number, _), row in zip(lines[1:], rows[1:], strict=True):
+        for name in columns:
+            try:
+                columns[name].append(float(row[header.index(name)]))
+            except (ValueError, IndexError):
+                raise ConfigError(
+                    f"{where}: line {number}: {name} is not a number: {row}", key="wind.profile"
+                ) from None
+    return np.asarray(columns["altitude"]), np.asarray(columns["speed"])
