@@ -16,6 +16,10 @@ import pathlib  # noqa: E402
 import sys  # noqa: E402
 import tomllib  # noqa: E402
 
+_EXTRA_COMMANDS = []
+"""Functions `register(subparsers)` of the commands defined in their own modules; each adds its
+sub-parser and sets `run=function(args) -> exit code` with `set_defaults`."""
+
 CACHE_ENV = "DEBRISJAX_CACHE_DIR"
 """Environment variable overriding the folder of the persistent compilation cache."""
 
@@ -50,8 +54,12 @@ def _parser() -> argparse.ArgumentParser:
         help="output folder (default: %(default)s)",
     )
     sim.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
+    sim.set_defaults(run=_simulate)
     check = commands.add_parser("validate", help="check a scenario file, print its SI values")
     check.add_argument("config", type=pathlib.Path, help="TOML scenario file")
+    check.set_defaults(run=_validate)
+    for register in _EXTRA_COMMANDS:
+        register(commands)
     return parser
 
 
@@ -97,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     from debrisjax.io import ConfigError
 
     try:
-        return _simulate(args) if args.command == "simulate" else _validate(args)
+        return args.run(args)
     except ConfigError as exc:
         return _fail(str(exc))
     except (FileNotFoundError, tomllib.TOMLDecodeError, ValueError) as exc:
