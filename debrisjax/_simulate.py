@@ -22,12 +22,14 @@ from .dynamics import AbstractModel, PlanarModel
 
 _APOGEE, _SKIPPED = -1, -2  # phase codes beside the `Status` values
 
-DEFAULT_ROOT_FINDER = optx.Bisection(rtol=1e-12, atol=1e-9)
+DEFAULT_ROOT_FINDER = optx.Bisection(rtol=1e-12, atol=1e-9, flip=True)
 """Root finder of the ground and apogee events. It stops when the bracket is below
 1e-9 s + 1e-12 t AND the event function (altitude [m] or vertical speed [m/s]) is below 1e-9;
 tighter absolute values are lost to round-off and end in a root-finder failure. Bisection also
 works under pmap and shard_map (Newton did not, PERFORMANCE_NOTES.md); gradients come from the
-implicit function theorem either way."""
+implicit function theorem either way. `flip=True`: every event is a down-crossing (diffrax also
+feeds the root finder a decreasing function for batch elements without an event), so the
+bracket needs no sign check, which would fail on those elements under vmap."""
 
 
 def simulate(

@@ -99,3 +99,20 @@ def test_edge_errors_name_the_field():
         dj.simulate(make_body(), INITIAL, solver="euler-ish")
     with pytest.raises(ValueError, match="simulation.rtol"):
         dj.simulate(make_body(), INITIAL, rtol=-1.0)
+
+
+def test_mixed_batch_climbing_and_descending():
+    """Elements with and without an ascent phase, or without impact, share one vmapped solve."""
+    gammas = jnp.array([0.4, -0.4, 0.0, 0.4])
+    max_times = jnp.array([1000.0, 1000.0, 1000.0, 3.0])
+
+    def run(gamma, max_time):
+        initial = dj.InitialConditions(0.0, 6000.0, 200.0, gamma, 0.2, 0.0)
+        return dj.simulate(make_body(), initial, max_time=max_time).impact
+
+    batched = jax.vmap(run)(gammas, max_times)
+    assert [int(s) for s in batched.status] == [0, 0, 0, int(dj.Status.MAX_TIME)]
+    for i in range(3):
+        single = run(gammas[i], max_times[i])
+        np.testing.assert_allclose(batched.x[i], single.x, rtol=1e-10)
+        np.testing.assert_allclose(batched.apogee[i], single.apogee, rtol=1e-10)

@@ -4,6 +4,7 @@ import abc
 
 import equinox as eqx
 import jax.numpy as jnp
+import numpy as np
 from jaxtyping import Array, ArrayLike, Bool, Float
 
 from .._validation import is_concrete
@@ -44,8 +45,11 @@ class AbstractAtmosphere(eqx.Module):
 
     def check_altitude(self, z: ArrayLike, name: str = "altitude") -> None:
         """Raise `ValueError` if a concrete `z` lies outside the model's range."""
-        if is_concrete(z) and bool(jnp.any(self.out_of_range(z))):
+        if not is_concrete((z, self.z_min, self.z_max)):
+            return
+        z = np.asarray(z, dtype=float)  # NumPy: also concrete under an outer jit
+        if np.any((z < self.z_min) | (z > self.z_max) | ~np.isfinite(z)):
             raise ValueError(
-                f"{name} = {jnp.asarray(z)} m is outside the range of {type(self).__name__}: "
+                f"{name} = {z} m is outside the range of {type(self).__name__}: "
                 f"must be in [{self.z_min:g}, {self.z_max:g}] m"
             )

@@ -1,0 +1,34 @@
+"""Machine and version information printed and stored with every benchmark result."""
+
+import json
+import os
+import pathlib
+import platform
+import time
+
+
+def machine_info() -> dict:
+    import diffrax
+    import equinox
+    import jax
+
+    return {
+        "date": time.strftime("%Y-%m-%d %H:%M:%S"),
+        "platform": platform.platform(),
+        "processor": platform.processor() or platform.machine(),
+        "cpu_count": os.cpu_count(),
+        "python": platform.python_version(),
+        "jax": jax.__version__,
+        "jax_backend": jax.default_backend(),
+        "diffrax": diffrax.__version__,
+        "equinox": equinox.__version__,
+    }
+
+
+def write_result(name: str, result: dict) -> pathlib.Path:
+    """Write `result` with the machine info to benchmarks/results/<name>.json."""
+    folder = pathlib.Path(__file__).resolve().parent / "results"
+    folder.mkdir(exist_ok=True)
+    path = folder / f"{name}.json"
+    path.write_text(json.dumps({"machine": machine_info(), **result}, indent=2) + "\n")
+    return path
