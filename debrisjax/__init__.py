@@ -10,6 +10,10 @@ _jax.config.update("jax_enable_x64", True)
 
 from ._body import Body as Body  # noqa: E402
 from ._body import default_pitch_inertia as default_pitch_inertia  # noqa: E402
+from ._derivatives import DERIVATIVE_UNITS as DERIVATIVE_UNITS  # noqa: E402
+from ._derivatives import time_derivatives as time_derivatives  # noqa: E402
+from ._derivatives import trajectory_derivatives as trajectory_derivatives  # noqa: E402
+from ._ensemble import simulate_batch as simulate_batch  # noqa: E402
 from ._environment import Environment as Environment  # noqa: E402
 from ._gravity import AbstractGravity as AbstractGravity  # noqa: E402
 from ._gravity import ConstantGravity as ConstantGravity  # noqa: E402
@@ -35,6 +39,9 @@ from .atmosphere import USSA76 as USSA76  # noqa: E402
 from .atmosphere import AbstractAtmosphere as AbstractAtmosphere  # noqa: E402
 from .atmosphere import ConstantDensity as ConstantDensity  # noqa: E402
 from .atmosphere import Exponential as Exponential  # noqa: E402
+from .dynamics import FreefallModel as FreefallModel  # noqa: E402
 from .dynamics import PlanarModel as PlanarModel  # noqa: E402
+from .dynamics import ThirdOrderModel as ThirdOrderModel  # noqa: E402
+from .dynamics import matching_label as matching_label  # noqa: E402
 
 __version__ = "0.1.0"

@@ -1,5 +1,7 @@
 """What a simulated fall returns: the sampled trajectory and the impact summary."""
 
+import warnings
+
 import equinox as eqx
 import numpy as np
 from jaxtyping import Array, Bool, Float, Int, PyTree
@@ -65,7 +67,9 @@ class Impact(eqx.Module):
     rotational_energy 1/2 I q^2 [J], apogee [m] (highest of the release altitude and the first
     apogee, located by an event) and its time [s], alpha_change [rad] net change of the
     unwrapped angle of attack, full_rotations = floor(|alpha_change| / 2 pi), status (a
-    `Status` code).
+    `Status` code), validity: the validity indicator of an approximate model at impact (for
+    the free-fall-coordinate models g t / V, the maximum over the fall; 0.0 for the exact
+    planar model; the approximation needs it << 1).
     """
 
     time: Float[Array, ""]
@@ -81,6 +85,11 @@ class Impact(eqx.Module):
     alpha_change: Float[Array, ""]
     full_rotations: Int[Array, ""]
     status: Int[Array, ""]
+    validity: Float[Array, ""]
+
+
+VALIDITY_WARNING = 1.0
+"""`impact_summary` warns when the validity indicator exceeds this value."""
 
 
 class Flight(eqx.Module):
@@ -98,7 +107,15 @@ def regime(impact: Impact) -> str:
 
 def impact_summary(impact: Impact) -> dict:
     """One unbatched impact as plain Python values (SI units, angles in degrees), with the
-    keys of `summary.json`."""
+    keys of `summary.json`. Warns (`UserWarning`) when the validity indicator exceeds
+    `VALIDITY_WARNING`."""
+    validity = float(np.asarray(impact.validity))
+    if validity > VALIDITY_WARNING:
+        warnings.warn(
+            f"validity indicator {validity:.3g} > {VALIDITY_WARNING:g}: the free-fall-coordinate "
+            "approximation (g t << V) does not hold over this fall; use the planar model",
+            stacklevel=2,
+        )
     value = lambda field: float(np.asarray(getattr(impact, field)))  # noqa: E731
     return {
         "impact_time_s": value("time"),
@@ -114,4 +131,5 @@ def impact_summary(impact: Impact) -> dict:
         "regime": regime(impact),
         "full_rotations": int(np.asarray(impact.full_rotations)),
         "status": status_label(impact.status),
+        "validity_indicator": value("validity"),
     }

@@ -56,12 +56,15 @@ def simulate(
 
     - `body`, `initial`: the fragment and its release state.
     - `atmosphere`, `wind`, `gravity`, `ground_altitude` [m]: the environment.
-    - `model`: equations of motion (default the exact planar model).
+    - `model`: equations of motion (default the exact planar model; also `FreefallModel`,
+      `ThirdOrderModel`); its hooks `check_environment` and `extra_event` (see
+      `AbstractModel`) refuse environments and add events such as branch points.
     - `solver`: a name in `debrisjax.SOLVERS` ("tsit5", "dopri8", "kvaerno5", ...) or a diffrax
       solver; adaptive PID step-size control with relative/absolute tolerances `rtol`, `atol`.
     - `max_time` [s]: the fall is abandoned (status "max_time") at this time.
     - `saveat`: `None` (impact summary only), an output step [s], or a 1-D array of times [s].
-    - `max_steps`: solver steps allowed in each of the two phases (ascent, descent).
+    - `max_steps`: solver steps allowed in each of the two phases (ascent, descent) and, for a
+      model with an extra event, in each segment between restarts.
     - `adjoint`: diffrax adjoint; `diffrax.ForwardMode()` for `jax.jacfwd`/`jax.jvp`, the default
       `RecursiveCheckpointAdjoint` for `jax.grad`.
 
@@ -72,6 +75,7 @@ def simulate(
     """
     env = Environment(atmosphere, wind, gravity, ground_altitude)
     _check_edges(initial, env, rtol, atol, max_time)
+    model.check_environment(env)  # e.g. FreefallModel refuses wind shear, non-uniform gravity
     times = _output_times(saveat, max_time)
     return _simulate(
         body,
@@ -150,78 +154,42 @@ def _simulate(
     physical = body.is_physical() & finite_initial
     y0 = model.initial_state(body, initial, env)
     t_end = jnp.where(physical, max_time, 0.0)  # a non-physical input is not integrated
-
-    def vector_field(t, y, args):
-        return model.vector_field(t, y, body, env)
-
-    def event(t, y, args, **kwargs):
-        """Ground contact, and while climbing (args) also the apogee (down-crossings of 0)."""
-        climbing = args
-        above_ground = model.altitude(t, y) - env.ground_altitude
-        return jnp.where(
-            climbing, jnp.minimum(above_ground, model.vertical_speed(t, y, env)), above_ground
-        )
-
-    def solve(t0, t1, y_start, climbing):
-        subs = [diffrax.SubSaveAt(t1=True)]
-        if times is not None:
-            subs.append(diffrax.SubSaveAt(ts=jnp.clip(times, t0, t1)))
-        return diffrax.diffeqsolve(
-            diffrax.ODETerm(vector_field),
-            solver,
-            t0,
-            t1,
-            None,
-            y_start,
-            args=climbing,
-            stepsize_controller=diffrax.PIDController(rtol=rtol, atol=atol),
-            event=diffrax.Event(event, root_finder, direction=False),
-            saveat=diffrax.SaveAt(subs=subs),
-            max_steps=max_steps,
-            adjoint=adjoint,
-            throw=False,
-        )
-
-    def phase(carry, climbing):
-        """The ascent (only if released climbing) until apogee or ground, then the descent.
-
-        Each phase reports a code: a `Status` (>= 0) if the fall ended in it, else _APOGEE or
-        _SKIPPED."""
-        t0, y_start, ended = carry
-        active = jnp.where(climbing, model.vertical_speed(0.0, y0, env) > 0, ~ended)
-        solution = solve(t0, jnp.where(active, t_end, t0), y_start, climbing)
-        t1 = solution.ts[0][-1]
-        y1 = jax.tree_util.tree_map(lambda leaf: leaf[-1], solution.ys[0])
-        on_ground = model.altitude(t1, y1) - env.ground_altitude <= jnp.abs(
-            model.vertical_speed(t1, y1, env)
-        )
-        code = jnp.where(
-            ~active,
-            _SKIPPED,
-            jnp.where(
-                solution.result == diffrax.RESULTS.event_occurred,
-                jnp.where(on_ground, Status.IMPACT, _APOGEE),
-                _phase_status(solution.result),
-            ),
-        )
-        saved = None if times is None else solution.ys[1]
-        return (t1, y1, ended | (code >= 0)), (t1, y1, code, saved)
-
-    (t_final, y_final, _), (t_ends, y_ends, codes, saved) = jax.lax.scan(
-        phase, (jnp.zeros(()), y0, jnp.zeros((), bool)), jnp.array([True, False])
-    )
-    reached_apogee = codes[0] == _APOGEE
-    t_apogee = jnp.where(reached_apogee, t_ends[0], 0.0)
-    y_apogee = jax.tree_util.tree_map(lambda leaf: leaf[0], y_ends)
-    apogee_altitude = jnp.where(
-        reached_apogee, model.altitude(t_apogee, y_apogee), initial.altitude
-    )
-    status = jnp.where(physical, jnp.where(codes[0] >= 0, codes[0], codes[1]), Status.NON_PHYSICAL)
-    left_atmosphere = env.atmosphere.out_of_range(apogee_altitude)
-    status = jnp.where(
-        (status == Status.IMPACT) & left_atmosphere, Status.OUT_OF_ATMOSPHERE, status
+    return _solve_segments(
+        body,
+        initial,
+        env,
+        rtol,
+        atol,
+        t_end,
+        physical,
+        y0,
+        times,
+        model.extra_event(body, env),
+        model=model,
+        solver=solver,
+        max_steps=max_steps,
+        adjoint=adjoint,
+        root_finder=root_finder,
     )
 
+
+def _flight(
+    body,
+    initial,
+    env,
+    model,
+    times,
+    y0,
+    t_apogee,
+    y_apogee,
+    reached_apogee,
+    apogee_altitude,
+    t_final,
+    y_final,
+    status,
+    saved_samples,
+):
+    """The `Flight` from the end points of the solve and the samples at `times`."""
     observe = lambda t, y: model.observables(t, y, body, env)  # noqa: E731
     start, at_apogee, final = (
         observe(0.0, y0),
@@ -247,21 +215,16 @@ def _simulate(
         alpha_change=alpha_change,
         full_rotations=jnp.floor(jnp.abs(alpha_change) / (2 * jnp.pi)).astype(int),
         status=status.astype(int),
+        validity=jnp.asarray(final.get("validity", 0.0), float),
     )
     trajectory = None
     if times is not None:
-        ascent_samples = jax.tree_util.tree_map(lambda leaf: leaf[0], saved)
-        descent_samples = jax.tree_util.tree_map(lambda leaf: leaf[1], saved)
-        trajectory = _trajectory(
-            times, ascent_samples, descent_samples, t_apogee, t_final, y_final, initial, observe
-        )
+        trajectory = _trajectory(times, saved_samples, t_final, y_final, initial, observe)
     return Flight(impact=impact, trajectory=trajectory)
 
 
-def _trajectory(times, ascent_ys, descent_ys, t_apogee, t_final, y_final, initial, observe):
-    """Merge the two phases' samples, append the impact point, derive the observables."""
-    in_ascent = times <= t_apogee
-    samples = jax.tree_util.tree_map(lambda a, d: jnp.where(in_ascent, a, d), ascent_ys, descent_ys)
+def _trajectory(times, samples, t_final, y_final, initial, observe):
+    """Append the impact point to the merged samples, derive the observables."""
     samples = jax.tree_util.tree_map(lambda s, f: jnp.concatenate([s, f[None]]), samples, y_final)
     t = jnp.concatenate([times, t_final[None]])
     valid = jnp.concatenate([times < t_final, jnp.ones(1, bool)])
@@ -286,4 +249,171 @@ def _trajectory(times, ascent_ys, descent_ys, t_apogee, t_final, y_final, initia
         alpha_wrapped=wrap_angle(alpha),
         density=obs["density"],
         state=samples,
+    )
+
+
+def _solve_segments(
+    body,
+    initial,
+    env,
+    rtol,
+    atol,
+    t_end,
+    physical,
+    y0,
+    times,
+    extra,
+    *,
+    model,
+    solver,
+    max_steps,
+    adjoint,
+    root_finder,
+):
+    """One compiled `diffeqsolve` run as a `lax.scan` over `restarts + 2` segments: the ascent
+    (only if released climbing) until the apogee or the ground, the descent until the ground,
+    and the restarts of a model with an extra event `extra = (function(t, y), status,
+    restarts)` (see `AbstractModel.extra_event`; `None`: no extra event, two segments).
+    Each segment stops at the ground, at the apogee while climbing, or at a down-crossing of 0
+    of the extra function; the first `restarts` extra events continue from `model.restart`,
+    the next ends the fall with `status`."""
+    if extra is None:
+        extra_fn, extra_status, restarts = None, Status.SOLVER_FAILURE, 0
+    else:
+        extra_fn, extra_status, restarts = extra
+    n_segments = restarts + 2
+
+    def vector_field(t, y, args):
+        return model.vector_field(t, y, body, env)
+
+    def ground_or_apogee(t, y, args, **kwargs):
+        climbing = args
+        above_ground = model.altitude(t, y) - env.ground_altitude
+        return jnp.where(
+            climbing,
+            jnp.minimum(above_ground, model.vertical_speed(t, y, body, env)),
+            above_ground,
+        )
+
+    def event(t, y, args, **kwargs):
+        """One event function (the root finders take one): the minimum of the ground/apogee
+        function and the extra function; which one ended the solve is decided afterwards."""
+        if extra_fn is None:
+            return ground_or_apogee(t, y, args)
+        return jnp.minimum(ground_or_apogee(t, y, args), extra_fn(t, y))
+
+    def solve(t0, t1, y_start, climbing):
+        subs = [diffrax.SubSaveAt(t1=True)]
+        if times is not None:
+            subs.append(diffrax.SubSaveAt(ts=jnp.clip(times, t0, t1)))
+        return diffrax.diffeqsolve(
+            diffrax.ODETerm(vector_field),
+            solver,
+            t0,
+            t1,
+            None,
+            y_start,
+            args=climbing,
+            stepsize_controller=diffrax.PIDController(rtol=rtol, atol=atol),
+            event=diffrax.Event(event, root_finder, direction=False),
+            saveat=diffrax.SaveAt(subs=subs),
+            max_steps=max_steps,
+            adjoint=adjoint,
+            throw=False,
+        )
+
+    broken_at_start = jnp.zeros((), bool) if extra_fn is None else extra_fn(0.0, y0) < -0.5
+    climbing0 = model.vertical_speed(0.0, y0, body, env) > 0
+
+    def segment(carry, _):
+        t0, y_start, ended, climbing, used, status, t_apo, y_apo, reached = carry
+        active = ~ended
+        solution = solve(t0, jnp.where(active, t_end, t0), y_start, climbing)
+        t1 = solution.ts[0][-1]
+        y1 = jax.tree_util.tree_map(lambda leaf: leaf[-1], solution.ys[0])
+        event = solution.result == diffrax.RESULTS.event_occurred
+        hit_extra = jnp.zeros((), bool)
+        if extra_fn is not None:
+            hit_extra = event & (extra_fn(t1, y1) < ground_or_apogee(t1, y1, climbing))
+        hit_ground_or_apogee = event & ~hit_extra
+        on_ground = model.altitude(t1, y1) - env.ground_altitude <= jnp.abs(
+            model.vertical_speed(t1, y1, body, env)
+        )
+        impact = hit_ground_or_apogee & on_ground
+        apogee = hit_ground_or_apogee & ~on_ground
+        restart = hit_extra & (used < restarts)
+        code = jnp.where(
+            impact,
+            Status.IMPACT,
+            jnp.where(
+                hit_extra,
+                jnp.where(restart, _SKIPPED, extra_status),
+                jnp.where(event, _APOGEE, _phase_status(solution.result)),
+            ),
+        )
+        code = jnp.where(active, code, _SKIPPED)
+        y_next = y1
+        if restarts > 0:
+            y_next = jax.lax.cond(
+                active & restart, lambda y: model.restart(t1, y, body, env), lambda y: y, y1
+            )
+        new_apogee = active & apogee
+        carry = (
+            t1,
+            y_next,
+            ended | (code >= 0),
+            climbing & ~new_apogee,
+            used + (active & restart),
+            jnp.where(active & (code >= 0), code, status),
+            jnp.where(new_apogee, t1, t_apo),
+            jax.tree_util.tree_map(lambda a, b: jnp.where(new_apogee, a, b), y1, y_apo),
+            reached | new_apogee,
+        )
+        saved = None if times is None else solution.ys[1]
+        return carry, (t0, saved)
+
+    start = (
+        jnp.zeros(()),
+        y0,
+        broken_at_start | (t_end <= 0),
+        climbing0,
+        jnp.zeros((), int),
+        jnp.where(broken_at_start, extra_status, Status.MAX_TIME),
+        jnp.zeros(()),
+        y0,
+        jnp.zeros((), bool),
+    )
+    carry, (t_starts, saved) = jax.lax.scan(segment, start, None, length=n_segments)
+    t_final, y_final, ended, _, _, status, t_apogee, y_apogee, reached_apogee = carry
+    # All segments used without an end: the last extra event was a restart.
+    status = jnp.where(ended, status, extra_status)
+    t_apogee = jnp.where(reached_apogee, t_apogee, 0.0)
+    apogee_altitude = jnp.where(
+        reached_apogee, model.altitude(t_apogee, y_apogee), initial.altitude
+    )
+    status = jnp.where(physical, status, Status.NON_PHYSICAL)
+    left_atmosphere = env.atmosphere.out_of_range(apogee_altitude)
+    status = jnp.where(
+        (status == Status.IMPACT) & left_atmosphere, Status.OUT_OF_ATMOSPHERE, status
+    )
+    saved_samples = None
+    if times is not None:
+        index = jnp.maximum(jnp.sum(t_starts[:, None] <= times[None, :], axis=0) - 1, 0)
+        columns = jnp.arange(times.shape[0])
+        saved_samples = jax.tree_util.tree_map(lambda leaf: leaf[index, columns], saved)
+    return _flight(
+        body,
+        initial,
+        env,
+        model,
+        times,
+        y0,
+        t_apogee,
+        y_apogee,
+        reached_apogee,
+        apogee_altitude,
+        t_final,
+        y_final,
+        status,
+        saved_samples,
     )

@@ -2,6 +2,8 @@
 
 import diffrax
 
+from .solvers import Ros23
+
 SOLVERS = {
     "tsit5": diffrax.Tsit5,
     "dopri5": diffrax.Dopri5,
@@ -9,8 +11,10 @@ SOLVERS = {
     "kvaerno3": diffrax.Kvaerno3,
     "kvaerno4": diffrax.Kvaerno4,
     "kvaerno5": diffrax.Kvaerno5,
+    "ros23": Ros23,
 }
-"""Name -> solver class. Tsit5/Dopri5/Dopri8 are explicit; Kvaerno* are stiff (ESDIRK)."""
+"""Name -> solver class. Tsit5/Dopri5/Dopri8 are explicit; Kvaerno* are stiff (ESDIRK); ros23
+is the Rosenbrock 2(3) pair of MATLAB's ode23s (stiff, linearly implicit)."""
 
 
 def resolve_solver(solver) -> diffrax.AbstractSolver:

@@ -22,6 +22,9 @@ class Status(enum.IntEnum):
     """The body left the atmosphere model's altitude range (values there were clamped)."""
     BRANCH_POINT = 6
     """A fixed-root solution of the third-order form reached its branch point."""
+    MAX_RESTARTS = 7
+    """A model's restart budget was spent (e.g. the third-order form's physical branch met more
+    branch points than `ThirdOrderModel.max_branch_points`)."""
 
     @property
     def label(self) -> str:

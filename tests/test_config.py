@@ -184,3 +184,21 @@ def test_relative_paths_from_the_config_folder(tmp_path):
     scenario = load_scenario(tmp_path / "case.toml")
     assert scenario.resolved["wind"] == {"profile": str((tmp_path / "wind.csv").resolve())}
     assert scenario.name == "sounding-rocket-upper-stage"
+
+
+def test_simulation_model_and_branch(tmp_path):
+    data = copy.deepcopy(DEFAULT.resolved)
+    data["simulation"].update(model="freefall_third_order", branch="plus")
+    scenario = scenario_from_dict(data)
+    assert scenario.branch == "plus" and scenario.resolved["simulation"]["branch"] == "plus"
+    assert isinstance(scenario.dynamics(), dj.ThirdOrderModel)
+    data["simulation"].update(model="freefall", branch="plus")
+    with pytest.raises(ConfigError, match="only for model") as info:
+        scenario_from_dict(data)
+    assert info.value.key == "simulation.branch"
+    del data["simulation"]["branch"]
+    assert isinstance(scenario_from_dict(data).dynamics(), dj.FreefallModel)
+    data["simulation"].update(model="freefall_third_order", branch="both")
+    with pytest.raises(ConfigError, match="expected one of") as info:
+        scenario_from_dict(data)
+    assert info.value.key == "simulation.branch"

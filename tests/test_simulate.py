@@ -116,3 +116,12 @@ def test_mixed_batch_climbing_and_descending():
         single = run(gammas[i], max_times[i])
         np.testing.assert_allclose(batched.x[i], single.x, rtol=1e-10)
         np.testing.assert_allclose(batched.apogee[i], single.apogee, rtol=1e-10)
+
+
+def test_samples_of_a_fall_stopped_while_climbing():
+    """max_time reached during the ascent: the samples are the ascent's, not the end state."""
+    flight = dj.simulate(make_body(), INITIAL, max_time=3.0, saveat=1.0)
+    assert dj.Status(int(flight.impact.status)) is dj.Status.MAX_TIME
+    columns = flight.trajectory.columns()
+    np.testing.assert_allclose(columns["t"], [0.0, 1.0, 2.0, 3.0])  # 3 samples, then the end
+    assert np.all(np.diff(columns["z"]) > 0)  # still climbing

@@ -19,6 +19,9 @@ import tomllib  # noqa: E402
 _EXTRA_COMMANDS = []
 """Functions `register(subparsers)` of the commands defined in their own modules; each adds its
 sub-parser and sets `run=function(args) -> exit code` with `set_defaults`."""
+_EXTRA_COMMANDS.append(importlib.import_module("._analytic", __package__).register)
+_EXTRA_COMMANDS.append(importlib.import_module("._presets", __package__).register)
+_EXTRA_COMMANDS.append(importlib.import_module("._sweep", __package__).register)
 
 CACHE_ENV = "DEBRISJAX_CACHE_DIR"
 """Environment variable overriding the folder of the persistent compilation cache."""
@@ -54,6 +57,9 @@ def _parser() -> argparse.ArgumentParser:
         help="output folder (default: %(default)s)",
     )
     sim.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
+    sim.add_argument(
+        "--animate", action="store_true", help="also write an animation (GIF; MP4 with ffmpeg)"
+    )
     sim.set_defaults(run=_simulate)
     check = commands.add_parser("validate", help="check a scenario file, print its SI values")
     check.add_argument("config", type=pathlib.Path, help="TOML scenario file")
@@ -118,13 +124,13 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _validate(args) -> int:
-    from debrisjax.io import load_scenario
+    from debrisjax.io import load_scenarios
 
-    scenario = load_scenario(args.config)
-    print(f"OK: {scenario.name}")
-    for key, value in _flatten(scenario.resolved):
-        unit = scenario.units.get(key, "")
-        print(f"  {key} = {value!r}{f' {unit}' if unit else ''}")
+    for scenario in load_scenarios(args.config):
+        print(f"OK: {scenario.name}")
+        for key, value in _flatten(scenario.resolved):
+            unit = scenario.units.get(key, "")
+            print(f"  {key} = {value!r}{f' {unit}' if unit else ''}")
     return 0
 
 
@@ -139,10 +145,13 @@ def _flatten(table: dict, prefix: str = ""):
 
 def _simulate(args) -> int:
     from debrisjax import impact_summary
-    from debrisjax.io import load_scenario, write_summary_json, write_trajectory_csv
+    from debrisjax.io import load_scenarios, write_summary_json, write_trajectory_csv
 
-    scenario = load_scenario(args.config)
+    scenarios = load_scenarios(args.config)
     args.out.mkdir(parents=True, exist_ok=True)  # fail before the simulation, not after
+    if scenarios[0].batch_index is not None:
+        return _simulate_batch(scenarios, args)
+    scenario = scenarios[0]
     flight = scenario.simulate()
     summary = impact_summary(flight.impact)
     paths = [
@@ -150,9 +159,11 @@ def _simulate(args) -> int:
         write_trajectory_csv(args.out / "trajectory.csv", flight.trajectory),
     ]
     if not args.no_plots:
-        from debrisjax.plotting import plot_flight
+        paths += _plots(scenario, flight, args.out)
+    if args.animate:
+        from debrisjax.plotting import animate_flight
 
-        paths += plot_flight(flight.trajectory, args.out)
+        paths += animate_flight(flight.trajectory, float(scenario.body.length), args.out)
     print(f"{scenario.name}: status {summary['status']}")
     print(f"  impact time   {summary['impact_time_s']:.3f} s")
     print(f"  range         {summary['impact_x_m'] / 1e3:.4f} km")
@@ -164,5 +175,51 @@ def _simulate(args) -> int:
         print(f"  {path}")
     if summary["status"] != "impact":
         print(f"simulation failed: status {summary['status']} (no ground impact)", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _plots(scenario, flight, out_dir) -> list:
+    """`plot_flight` with the exact time derivatives of alpha (orders 1-3) and gamma."""
+    from debrisjax._derivatives import trajectory_derivatives
+    from debrisjax.plotting import plot_flight
+
+    derivatives = trajectory_derivatives(
+        scenario.dynamics(), scenario.body, scenario.environment(), flight.trajectory
+    )
+    return plot_flight(flight.trajectory, out_dir, derivatives)
+
+
+def _simulate_batch(scenarios, args) -> int:
+    """A [[body]] config: all bodies vmapped, per-body files, summary.csv, overlaid plots."""
+    from debrisjax.io import simulate_scenarios, write_batch_results
+
+    flights = simulate_scenarios(scenarios)
+    paths, summaries = write_batch_results(args.out, scenarios, flights)
+    if not args.no_plots:
+        from debrisjax.plotting import plot_overlay
+
+        trajectories = [flight.trajectory for flight in flights]
+        paths += plot_overlay(trajectories, [s.name for s in scenarios], args.out)
+    if args.animate:
+        from debrisjax.io import file_stem
+        from debrisjax.plotting import animate_flight
+
+        for scenario, flight in zip(scenarios, flights, strict=True):
+            stem = f"flight_{file_stem(scenario.name)}"
+            length = float(scenario.body.length)
+            paths += animate_flight(flight.trajectory, length, args.out, stem=stem)
+    print(f"{len(scenarios)} bodies:")
+    for row in summaries:
+        print(
+            f"  {row['name']:<24} {row['status']:<10} t {row['impact_time_s']:9.3f} s  "
+            f"x {row['impact_x_m'] / 1e3:9.4f} km  V {row['impact_speed_mps']:8.2f} m/s"
+        )
+    print("wrote:")
+    for path in paths:
+        print(f"  {path}")
+    failed = [row["name"] for row in summaries if row["status"] != "impact"]
+    if failed:
+        print(f"simulation failed (no ground impact): {', '.join(failed)}", file=sys.stderr)
         return 1
     return 0

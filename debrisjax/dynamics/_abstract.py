@@ -37,5 +37,19 @@ class AbstractModel(eqx.Module):
         """Altitude Z [m] (the ground event is Z - h_ground)."""
 
     @abc.abstractmethod
-    def vertical_speed(self, t, state: PyTree, env: Environment) -> Float[Array, ""]:
+    def vertical_speed(self, t, state: PyTree, body: Body, env: Environment) -> Float[Array, ""]:
         """dZ/dt [m/s] (the apogee event is its down-crossing of 0)."""
+
+    def check_environment(self, env: Environment) -> None:
+        """Raise `ValueError` for an environment the model cannot handle (default: any)."""
+
+    def extra_event(self, body: Body, env: Environment):
+        """`None` (default), or `(function(t, state), status, restarts)`: the solve also stops
+        at each down-crossing of 0 of that function (normalised to O(1)); the first `restarts`
+        of them continue from `restart(...)`, the next ends the fall with `status`. A value
+        below -1/2 at t = 0 ends the fall at once with `status`."""
+        return None
+
+    def restart(self, t, state: PyTree, body: Body, env: Environment) -> PyTree:
+        """The state to continue from after an extra event (default: unchanged)."""
+        return state

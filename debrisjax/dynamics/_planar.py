@@ -93,5 +93,5 @@ class PlanarModel(AbstractModel):
     def altitude(self, t, state: PlanarState):
         return state.z
 
-    def vertical_speed(self, t, state: PlanarState, env: Environment):
+    def vertical_speed(self, t, state: PlanarState, body: Body, env: Environment):
         return state.w

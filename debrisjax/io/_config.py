@@ -3,8 +3,11 @@
 Schema (a plain number is SI; a string carries units, e.g. "10 km", "30 deg"):
 
     name                      optional; default body.name, else the file's stem
-    [body]        name, mass, length, radius, reference_area (default pi r^2), inertia (default
+    [body]        preset (a name of `debrisjax presets`: its keys, overridden by those given),
+                  name, mass, length, radius, reference_area (default pi r^2), inertia (default
                   solid cylinder), cp_cm_distance d [m] (default 0)
+    [[body]]      instead of [body]: a batch, one array element per body (each like [body], its
+                  aero as [body.aero] after it, names distinct) sharing the other tables
     [body.aero]   model = "full_circle" (CD0, CL_alpha, CW, CM_alpha, CMq = 0)
                         | "linear" (CD0, CL_alpha, CM_alpha, CMq = 0)
                         | "table" (table: CSV path relative to the config's folder, CMq = 0)
@@ -15,7 +18,8 @@ Schema (a plain number is SI; a string carries units, e.g. "10 km", "30 deg"):
     [atmosphere]  model = "ussa76" (default) | "constant" (density)
                         | "exponential" (density at z = 0, scale_height)
     [wind]        speed (constant, default 0) or profile (CSV: altitude [m], speed [m/s])
-    [simulation]  model = "planar", solver = "tsit5", rtol = 1e-8, atol = 1e-8,
+    [simulation]  model = "planar" | "freefall" | "freefall_third_order" (branch = "physical"
+                  | "plus" | "minus", third order only), solver = "tsit5", rtol = 1e-8, atol = 1e-8,
                   max_time = "1 h", output_step = "0.1 s", gravity = "constant" | "inverse_square",
                   ground_altitude = 0, max_steps = 65536
 """
@@ -31,9 +35,9 @@ from .. import (
     AbstractGravity,
     AbstractWind,
     Body,
+    Environment,
     Flight,
     InitialConditions,
-    PlanarModel,
     simulate,
 )
 from ._errors import ConfigError
@@ -43,6 +47,7 @@ from ._sections import GRAVITY, read_atmosphere, read_body, read_initial, read_w
 TOP_KEYS = ("name", "body", "initial", "atmosphere", "wind", "simulation")
 SIMULATION_KEYS = (
     "model",
+    "branch",
     "solver",
     "rtol",
     "atol",
@@ -52,7 +57,14 @@ SIMULATION_KEYS = (
     "ground_altitude",
     "max_steps",
 )
-MODELS = {"planar": PlanarModel}
+MODELS = {
+    "planar": "PlanarModel",
+    "freefall": "FreefallModel",
+    "freefall_third_order": "ThirdOrderModel",
+}
+"""[simulation] model -> its class in `debrisjax.dynamics`."""
+BRANCHES = ("physical", "plus", "minus")
+"""[simulation] branch of the third-order model: the root of its quadratic in V it follows."""
 MAX_OUTPUT_SAMPLES = 1_000_000
 """Most output times (max_time / output_step + 1) a scenario may request."""
 
@@ -82,25 +94,53 @@ class Scenario:
     max_steps: int
     resolved: dict
     units: dict = dataclasses.field(default_factory=dict)
+    branch: str | None = None
+    batch_index: int | None = None
+    """Position of the body in a `[[body]]` batch config; `None` for a single `[body]`."""
+
+    def dynamics(self):
+        """The model of motion (`debrisjax.dynamics`) named by [simulation] model."""
+        return build_model(self.model, self.branch)
+
+    def environment(self) -> Environment:
+        """Atmosphere, wind, gravity and ground altitude as one `debrisjax.Environment`."""
+        return Environment(self.atmosphere, self.wind, self.gravity, self.ground_altitude)
+
+    def simulate_kwargs(self) -> dict:
+        """Every keyword of `debrisjax.simulate` but body and initial state."""
+        return dict(
+            atmosphere=self.atmosphere,
+            wind=self.wind,
+            gravity=self.gravity,
+            ground_altitude=self.ground_altitude,
+            model=self.dynamics(),
+            solver=self.solver,
+            rtol=self.rtol,
+            atol=self.atol,
+            max_time=self.max_time,
+            saveat=self.output_step,
+            max_steps=self.max_steps,
+        )
 
     def simulate(self) -> Flight:
         """Run `debrisjax.simulate`, sampling the trajectory every `output_step` [s]."""
         with core_errors("simulation"):
-            return simulate(
-                self.body,
-                self.initial,
-                atmosphere=self.atmosphere,
-                wind=self.wind,
-                gravity=self.gravity,
-                ground_altitude=self.ground_altitude,
-                model=MODELS[self.model](),
-                solver=self.solver,
-                rtol=self.rtol,
-                atol=self.atol,
-                max_time=self.max_time,
-                saveat=self.output_step,
-                max_steps=self.max_steps,
-            )
+            return simulate(self.body, self.initial, **self.simulate_kwargs())
+
+
+def build_model(name: str, branch: str | None = None):
+    """The `debrisjax.dynamics` model of [simulation] model `name` (`branch`: third order)."""
+    from .. import dynamics
+
+    cls = getattr(dynamics, MODELS[name], None)
+    if cls is None:
+        raise ConfigError(
+            f"simulation.model = {name!r}: not available yet (debrisjax.dynamics has no "
+            f"{MODELS[name]} in this version); use 'planar'",
+            key="simulation.model",
+        )
+    with core_errors("simulation.model"):
+        return cls(branch=branch) if name == "freefall_third_order" else cls()
 
 
 def default_config_path() -> pathlib.Path:
@@ -112,9 +152,14 @@ def load_scenario(path=None) -> Scenario:
     """A `Scenario` from a TOML file (`None`: the built-in default example). Raises
     `ConfigError` for a missing file, TOML syntax errors and every invalid value."""
     path = default_config_path() if path is None else pathlib.Path(path)
+    return scenario_from_dict(read_toml(path), path.resolve().parent, default_name=path.stem)
+
+
+def read_toml(path: pathlib.Path) -> dict:
+    """The parsed TOML file, every failure a `ConfigError` naming the file."""
     try:
         with open(path, "rb") as f:
-            data = tomllib.load(f)
+            return tomllib.load(f)
     except FileNotFoundError:
         raise ConfigError(f"{path}: config file not found") from None
     except OSError as exc:
@@ -123,20 +168,29 @@ def load_scenario(path=None) -> Scenario:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
     except UnicodeDecodeError as exc:
         raise ConfigError(f"{path}: not a UTF-8 text file: {exc}") from None
-    return scenario_from_dict(data, path.resolve().parent, default_name=path.stem)
 
 
 def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenario") -> Scenario:
     """A `Scenario` from a parsed config; relative file paths are taken from `base_dir`."""
     reader = Reader(pathlib.Path(base_dir))
     reader.table(data, "", TOP_KEYS, required=("body", "initial"))
+    if isinstance(data["body"], list):
+        raise ConfigError(
+            f"body: the config holds a batch of {len(data['body'])} [[body]] tables; load it "
+            "with load_scenarios",
+            key="body",
+        )
     body, body_resolved = read_body(reader, data["body"])
     initial, initial_resolved = read_initial(reader, data["initial"])
     atmosphere, atmosphere_resolved = read_atmosphere(reader, data.get("atmosphere", {}))
     wind, wind_resolved = read_wind(reader, data.get("wind", {}))
     sim = _read_simulation(reader, data.get("simulation", {}))
     _check_altitudes(atmosphere, initial.altitude, sim["ground_altitude"])
-    body_name = data["body"].get("name", default_name)
+    body_name = (
+        body_resolved["name"]
+        if "name" in data["body"] or "preset" in data["body"]
+        else default_name
+    )
     name = reader.string(data, "", "name", body_name)
     resolved = {
         "name": name,
@@ -163,6 +217,7 @@ def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenari
         max_steps=sim["max_steps"],
         resolved=resolved,
         units=dict(reader.units),
+        branch=sim.get("branch"),
     )
 
 
@@ -172,6 +227,7 @@ def _read_simulation(reader: Reader, data) -> dict:
     p = "simulation"
     sim = {
         "model": reader.choice(t, p, "model", tuple(MODELS), "planar"),
+        **_read_branch(reader, t),
         "solver": reader.choice(t, p, "solver", tuple(SOLVERS), "tsit5"),
         "rtol": reader.quantity(t, p, "rtol", "dimensionless", 1e-8),
         "atol": reader.quantity(t, p, "atol", "dimensionless", 1e-8),
@@ -200,6 +256,19 @@ def _read_simulation(reader: Reader, data) -> dict:
             key="simulation.output_step",
         )
     return sim
+
+
+def _read_branch(reader: Reader, t: dict) -> dict:
+    """{"branch": ...} for the third-order model (default "physical"), else {}."""
+    if t.get("model") == "freefall_third_order":
+        return {"branch": reader.choice(t, "simulation", "branch", BRANCHES, "physical")}
+    if "branch" in t:
+        raise ConfigError(
+            f"simulation.branch = {t['branch']!r}: only for model = 'freefall_third_order' "
+            f"(model is {t.get('model', 'planar')!r})",
+            key="simulation.branch",
+        )
+    return {}
 
 
 def _check_altitudes(atmosphere, altitude: float, ground: float) -> None:

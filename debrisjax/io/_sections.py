@@ -25,6 +25,7 @@ from ._errors import ConfigError
 from ._schema import REQUIRED, Reader, core_errors
 
 BODY_KEYS = (
+    "preset",
     "name",
     "mass",
     "length",
@@ -59,7 +60,12 @@ GRAVITY = {"constant": ConstantGravity, "inverse_square": InverseSquareGravity}
 
 
 def read_body(reader: Reader, data) -> tuple[Body, dict]:
-    """[body] and [body.aero] -> (`Body`, resolved table)."""
+    """[body] and [body.aero] -> (`Body`, resolved table). With `preset = "NAME"` the preset's
+    table is the base and the other keys override it ([body.aero] key by key, or as a whole when
+    it names another aero model)."""
+    preset = data.get("preset") if isinstance(data, dict) else None
+    if preset is not None:
+        data = with_preset(data)
     t = reader.table(data, "body", BODY_KEYS, required=("aero",))
     q = lambda key, dim, default=REQUIRED: reader.quantity(t, "body", key, dim, default)  # noqa: E731
     mass, length, radius = q("mass", "mass"), q("length", "length"), q("radius", "length")
@@ -77,6 +83,7 @@ def read_body(reader: Reader, data) -> tuple[Body, dict]:
             cp_cm_distance=0.0 if d is None else d,
         )
     resolved = {
+        **({} if preset is None else {"preset": preset}),
         "name": reader.string(t, "body", "name", "body"),
         "mass": mass,
         "length": length,
@@ -87,6 +94,19 @@ def read_body(reader: Reader, data) -> tuple[Body, dict]:
         "aero": aero_resolved,
     }
     return body, resolved
+
+
+def with_preset(data: dict) -> dict:
+    """[body] with its preset's keys filled in (the given keys win)."""
+    from ..presets import preset_body  # not at import: debrisjax.presets imports debrisjax.io
+
+    base = preset_body(data["preset"])
+    aero = data.get("aero", {})
+    if isinstance(aero, dict):
+        same_model = aero.get("model", base["aero"]["model"]) == base["aero"]["model"]
+        aero = {**base["aero"], **aero} if same_model else aero
+    given = {key: value for key, value in data.items() if key not in ("preset", "aero")}
+    return {**base, **given, "aero": aero}
 
 
 def read_aero(reader: Reader, data, cp_cm_distance, length):

@@ -4,11 +4,13 @@ Every file is written atomically: to a temporary file in the same folder, then `
 so a reader never sees half a file.
 """
 
+import csv
 import io
 import json
 import math
 import os
 import pathlib
+import re
 import tempfile
 
 import numpy as np
@@ -77,3 +79,44 @@ def write_trajectory_csv(path, trajectory: Trajectory) -> pathlib.Path:
     buffer = io.StringIO()
     np.savetxt(buffer, table, fmt="%.17g", delimiter=",", header=header, comments="")
     return atomic_write(path, buffer.getvalue())
+
+
+def write_summary_csv(path, rows: list[dict]) -> pathlib.Path:
+    """Write one CSV row per dict of `rows` (the keys of the first row as the header; nested
+    values such as `config` left out), e.g. the `summary_dict`s of a batch."""
+    columns = [key for key, value in rows[0].items() if not isinstance(value, dict | list)]
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, columns, extrasaction="ignore", lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({key: _csv_value(row.get(key)) for key in columns})
+    return atomic_write(path, buffer.getvalue())
+
+
+def _csv_value(value):
+    return repr(value) if isinstance(value, float) else value
+
+
+def file_stem(name: str) -> str:
+    """`name` made safe as part of a file name: runs of other characters than letters,
+    digits, '-', '.' and '_' become '_'."""
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("_") or "body"
+
+
+def write_batch_results(out_dir, scenarios, flights) -> tuple[list[pathlib.Path], list[dict]]:
+    """Write `summary_<name>.json` and `trajectory_<name>.csv` per body and `summary.csv` (one
+    row per body: name and the `debrisjax.impact_summary` keys) into `out_dir`. Returns the
+    paths and the summary rows."""
+    out_dir = pathlib.Path(out_dir)
+    paths, rows, stems = [], [], set()
+    for scenario, flight in zip(scenarios, flights, strict=True):
+        stem = file_stem(scenario.name)
+        stem = stem if stem not in stems else f"{stem}_{len(stems)}"
+        stems.add(stem)
+        paths.append(write_summary_json(out_dir / f"summary_{stem}.json", flight, scenario))
+        if flight.trajectory is not None:
+            path = out_dir / f"trajectory_{stem}.csv"
+            paths.append(write_trajectory_csv(path, flight.trajectory))
+        rows.append({"name": scenario.name, **impact_summary(flight.impact)})
+    paths.insert(0, write_summary_csv(out_dir / "summary.csv", rows))
+    return paths, rows

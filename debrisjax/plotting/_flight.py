@@ -1,30 +1,24 @@
 """Figures of one simulated fall, drawn with matplotlib's Agg canvas (no pyplot state)."""
 
-import os
 import pathlib
-import tempfile
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-_UMASK = os.umask(0)
-os.umask(_UMASK)
+from ._save import save_png
 
-
-def _save(figure: Figure, path: pathlib.Path) -> pathlib.Path:
-    """Save as PNG atomically (temporary file in the same folder, then `os.replace`)."""
-    FigureCanvasAgg(figure)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".png")
-    os.close(fd)
-    try:
-        os.chmod(tmp, 0o666 & ~_UMASK)
-        figure.savefig(tmp, format="png", dpi=120)
-        os.replace(tmp, path)
-    except BaseException:
-        pathlib.Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+_PANELS = [
+    ([("alpha", "unwrapped"), ("alpha_wrapped", "wrapped to (-180, 180]")], True, "α [deg]"),
+    ([("alpha_dot", None)], True, "α' [deg/s]"),
+    ([("alpha_ddot", None)], True, "α'' [deg/s²]"),
+    ([("alpha_dddot", None)], True, "α''' [deg/s³]"),
+    ([("gamma", None)], True, "flight-path angle γ [deg]"),
+    ([("gamma_dot", None)], True, "γ' [deg/s]"),
+    ([("q", None)], True, "pitch rate q [deg/s]"),
+    ([("airspeed", None)], False, "airspeed V [m/s]"),
+    ([("density", None)], False, "air density ρ [kg/m³]"),
+]
+"""Time-history panels: (columns and legends, in degrees?, axis label)."""
 
 
 def _trajectory_figure(c: dict) -> Figure:
@@ -52,41 +46,39 @@ def _trajectory_figure(c: dict) -> Figure:
 
 
 def _time_histories_figure(c: dict) -> Figure:
-    """Angle of attack, flight-path angle, airspeed, pitch rate and density against time."""
-    panels = [
-        (
-            [("alpha", "unwrapped"), ("alpha_wrapped", "wrapped to (-180, 180]")],
-            np.degrees,
-            "angle of attack α [deg]",
-        ),
-        ([("gamma", None)], np.degrees, "flight-path angle γ [deg]"),
-        ([("airspeed", None)], None, "airspeed V [m/s]"),
-        ([("q", None)], np.degrees, "pitch rate q [deg/s]"),
-        ([("density", None)], None, "air density ρ [kg/m³]"),
-    ]
-    figure = Figure(figsize=(8, 11), layout="constrained")
-    axes = figure.subplots(len(panels), 1, sharex=True)
+    """A grid of the panels of `_PANELS` whose columns are in `c`, against time t [s]."""
+    panels = [p for p in _PANELS if all(name in c for name, _ in p[0])]
+    rows = (len(panels) + 1) // 2
+    figure = Figure(figsize=(12, 2.3 * rows + 1), layout="constrained")
+    axes = figure.subplots(rows, 2, sharex=True, squeeze=False).T.ravel()
     t = c["t"]
-    for ax, (lines, convert, label) in zip(axes, panels, strict=True):
+    for ax, (lines, degrees, label) in zip(axes, panels, strict=False):
         for name, legend in lines:
-            values = c[name] if convert is None else convert(c[name])
-            ax.plot(t, values, label=legend, linewidth=1.0)
+            ax.plot(t, np.degrees(c[name]) if degrees else c[name], label=legend, linewidth=1.0)
         if len(lines) > 1:
             ax.legend(loc="best", fontsize="small")
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel("time t [s]")
+    for ax in axes[len(panels) :]:
+        ax.set_visible(False)
+    for ax in (axes[rows - 1], axes[len(panels) - 1]):  # the lowest panel of each column
+        ax.set_xlabel("time t [s]")
+        ax.xaxis.set_tick_params(labelbottom=True)
     figure.suptitle("Time histories")
     return figure
 
 
-def plot_flight(trajectory, out_dir) -> list[pathlib.Path]:
+def plot_flight(trajectory, out_dir, derivatives: dict | None = None) -> list[pathlib.Path]:
     """Write `trajectory.png` and `time_histories.png` for one (unbatched) `Trajectory` into
-    `out_dir` (created if needed); returns their paths."""
+    `out_dir` (created if needed); returns their paths. `derivatives`: arrays of
+    `debrisjax.trajectory_derivatives` (alpha', alpha'', alpha''', gamma') to plot as well."""
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     columns = trajectory.columns()
+    keep = np.asarray(trajectory.valid)
+    for name, values in (derivatives or {}).items():
+        columns[name] = np.asarray(values)[keep]
     return [
-        _save(_trajectory_figure(columns), out_dir / "trajectory.png"),
-        _save(_time_histories_figure(columns), out_dir / "time_histories.png"),
+        save_png(_trajectory_figure(columns), out_dir / "trajectory.png"),
+        save_png(_time_histories_figure(columns), out_dir / "time_histories.png"),
     ]

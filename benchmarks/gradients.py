@@ -1,0 +1,136 @@
+"""Cost of Jacobians of impact metrics relative to one forward solve.
+
+Metrics: impact range, impact time, impact speed. Parameters: the first 2 or all 10 of CD0,
+CM_alpha, CL_alpha, CW, CMq, mass, inertia, release speed, flight-path angle, angle of attack.
+Forward mode (jax.jacfwd, diffrax.ForwardMode) and reverse mode (jax.jacrev,
+RecursiveCheckpointAdjoint), for 1 and N fragments (vmapped), against scipy central finite
+differences (DOP853, 2 solves per parameter). The non-stiff case of throughput.py.
+Usage: python benchmarks/gradients.py [--quick]
+"""
+
+import argparse
+import time
+
+import diffrax
+import jax
+import jax.numpy as jnp
+import numpy as np
+from _machine import machine_info, write_result
+from _scipy_model import impact as scipy_impact
+from throughput import ATOL, CASES, RTOL, samples
+
+import debrisjax as dj  # noqa: I001  (enables float64 before jax is used)
+
+CASE = CASES["nonstiff"]
+NAMES = [
+    "CD0",
+    "CM_alpha",
+    "CL_alpha",
+    "CW",
+    "CMq",
+    "mass",
+    "inertia",
+    "speed",
+    "flight_path_angle",
+    "angle_of_attack",
+]
+NOMINAL = np.array(
+    [
+        CASE["cd0"],
+        CASE["cm_alpha"],
+        CASE["cl_alpha"],
+        CASE["cw"],
+        CASE["cmq"],
+        CASE["mass"],
+        CASE["inertia"],
+        CASE["speed"],
+        0.3,
+        0.5,
+    ]
+)
+
+
+def metrics(params, rate, adjoint, n_params):
+    """(range, time, speed) of one fall; `params` holds the first `n_params` of NAMES."""
+    p = jnp.concatenate([params, jnp.asarray(NOMINAL[n_params:])])
+    aero = dj.FullCircleAero(p[0], p[2], p[3], p[1], p[4])
+    body = dj.Body(
+        p[5],
+        CASE["length"],
+        float(np.sqrt(CASE["area"] / np.pi)),
+        aero,
+        reference_area=CASE["area"],
+        inertia=p[6],
+    )
+    initial = dj.InitialConditions(0.0, CASE["altitude"], p[7], p[8], p[9], rate)
+    impact = dj.simulate(body, initial, rtol=RTOL, atol=ATOL, adjoint=adjoint).impact
+    return jnp.stack([impact.x, impact.time, impact.speed])
+
+
+def timed(function, *args):
+    start = time.perf_counter()
+    compiled = jax.jit(function).lower(*args).compile()
+    compile_s = time.perf_counter() - start
+    start = time.perf_counter()
+    jax.block_until_ready(compiled(*args))
+    return compile_s, time.perf_counter() - start
+
+
+def scipy_fd_seconds(rate, n_params, step=1e-6):
+    def run(p):
+        v, g, a = p[7], p[8], p[9]
+        body = (p[5], CASE["length"], CASE["area"], p[6], p[0], p[2], p[3], p[1], p[4])
+        y0 = [0.0, CASE["altitude"], v * np.cos(g), v * np.sin(g), g + a, rate]
+        return scipy_impact(y0, body, "DOP853", RTOL, ATOL)
+
+    start = time.perf_counter()
+    for i in range(n_params):
+        for sign in (1, -1):
+            p = NOMINAL.copy()
+            p[i] += sign * step * max(1.0, abs(p[i]))
+            run(p)
+    return time.perf_counter() - start
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    print(machine_info())
+    rows = []
+    sizes = [1, 100] if args.quick else [1, 1000]
+    for n in sizes:
+        rates = jnp.asarray(samples(CASE, n)[2])
+        for n_params in (2, 10):
+            params = jnp.tile(jnp.asarray(NOMINAL[:n_params]), (n, 1))
+            forward = diffrax.ForwardMode()
+            reverse = diffrax.RecursiveCheckpointAdjoint()
+            base = jax.vmap(lambda p, r: metrics(p, r, reverse, n_params))  # noqa: B023
+            jac_fwd = jax.vmap(jax.jacfwd(lambda p, r: metrics(p, r, forward, n_params)))  # noqa: B023
+            jac_rev = jax.vmap(jax.jacrev(lambda p, r: metrics(p, r, reverse, n_params)))  # noqa: B023
+            _, solve_s = timed(base, params, rates)
+            for mode, function in (("forward", jac_fwd), ("reverse", jac_rev)):
+                compile_s, run_s = timed(function, params, rates)
+                row = dict(
+                    n=n,
+                    n_params=n_params,
+                    mode=mode,
+                    compile_s=compile_s,
+                    run_s=run_s,
+                    forward_solve_s=solve_s,
+                    ratio=run_s / solve_s,
+                )
+                rows.append(row)
+                print(
+                    f"N={n:5d} params={n_params:2d} {mode:8s} jacobian {run_s:8.3f} s"
+                    f"  forward solve {solve_s:8.3f} s  ratio {run_s / solve_s:5.2f}"
+                    f"  (compile {compile_s:.1f} s)"
+                )
+            fd_s = scipy_fd_seconds(float(rates[0]), n_params)
+            print(f"        scipy DOP853 central differences, one fragment: {fd_s:.3f} s")
+            rows.append(dict(n=1, n_params=n_params, mode="scipy central FD", run_s=fd_s))
+    print("wrote", write_result("gradients_quick" if args.quick else "gradients", {"rows": rows}))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,73 @@
+"""Batch configs: one `Scenario` per `[[body]]` table, sharing the other tables."""
+
+import dataclasses
+import pathlib
+import re
+
+from ._config import Scenario, default_config_path, read_toml, scenario_from_dict
+from ._errors import ConfigError
+
+
+def load_scenarios(path=None) -> list[Scenario]:
+    """The scenarios of a TOML file: one per `[[body]]` of a batch config (in file order), or
+    the one of a single `[body]` config. Raises `ConfigError` as `load_scenario`."""
+    path = default_config_path() if path is None else pathlib.Path(path)
+    return scenarios_from_dict(read_toml(path), path.resolve().parent, default_name=path.stem)
+
+
+def scenarios_from_dict(data: dict, base_dir=".", *, default_name: str = "scenario"):
+    """`load_scenarios` of a parsed config; relative file paths are taken from `base_dir`."""
+    bodies = data.get("body") if isinstance(data, dict) else None
+    if not isinstance(bodies, list):
+        return [scenario_from_dict(data, base_dir, default_name=default_name)]
+    if not bodies:
+        raise ConfigError("body = []: a batch needs at least one [[body]] table", key="body")
+    scenarios, names = [], {}
+    for index, body in enumerate(bodies):
+        single = {key: value for key, value in data.items() if key != "name"}
+        single["body"] = body
+        try:
+            scenario = scenario_from_dict(
+                single, base_dir, default_name=f"{default_name}_{index + 1}"
+            )
+        except ConfigError as exc:
+            raise _in_batch(exc, index) from exc
+        if scenario.name in names:
+            raise ConfigError(
+                f"body[{index}].name = {scenario.name!r}: already the name of "
+                f"body[{names[scenario.name]}]; names in a batch must be distinct",
+                key=f"body[{index}].name",
+            )
+        names[scenario.name] = index
+        scenarios.append(dataclasses.replace(scenario, batch_index=index))
+    return scenarios
+
+
+def _in_batch(exc: ConfigError, index: int) -> ConfigError:
+    """`exc` of one batch element, its body key paths written `body[index]...`."""
+    message, key = str(exc), exc.key
+    message = re.sub(r"^body\b", f"body[{index}]", message)
+    if key is not None and re.match(r"^body\b", key):
+        key = f"body[{index}]{key[4:]}"
+    return ConfigError(message, key=key)
+
+
+def _shared_settings(scenario: Scenario) -> dict:
+    """The resolved config but for what a batch may vary: name, body, initial state."""
+    return {k: v for k, v in scenario.resolved.items() if k not in ("name", "body", "initial")}
+
+
+def simulate_scenarios(scenarios: list[Scenario]) -> list:
+    """The `Flight` of every scenario, in order. Scenarios that differ only in body and
+    initial state run as one `debrisjax.simulate_batch` (vmapped: one compile per aero model
+    structure); otherwise each runs on its own."""
+    from .._ensemble import simulate_batch
+    from ._schema import core_errors
+
+    first = scenarios[0]
+    if any(_shared_settings(s) != _shared_settings(first) for s in scenarios[1:]):
+        return [scenario.simulate() for scenario in scenarios]
+    with core_errors("simulation"):
+        return simulate_batch(
+            [s.body for s in scenarios], [s.initial for s in scenarios], **first.simulate_kwargs()
+        )

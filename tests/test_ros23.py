@@ -1,0 +1,50 @@
+"""The Rosenbrock 2(3) solver (ode23s): convergence order, stiff stability, agreement."""
+
+import diffrax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+import debrisjax as dj
+from debrisjax.solvers import Ros23
+
+
+def final_error(vector_field, exact, t1, steps):
+    term = diffrax.ODETerm(vector_field)
+    solution = diffrax.diffeqsolve(
+        term, Ros23(), 0.0, t1, t1 / steps, jnp.asarray(1.0), max_steps=10 * steps
+    )
+    return abs(float(solution.ys[-1]) - exact)
+
+
+@pytest.mark.parametrize(
+    "vector_field, exact",
+    [
+        (lambda t, y, args: y, np.e),  # non-stiff, autonomous
+        # Prothero-Robinson, stiff (lambda = -1e3) and non-autonomous (uses df/dt)
+        (lambda t, y, args: -1e3 * (y - jnp.cos(t)) - jnp.sin(t), np.cos(1.0)),
+    ],
+)
+def test_second_order_convergence(vector_field, exact):
+    errors = [final_error(vector_field, exact, 1.0, n) for n in (40, 80, 160)]
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    np.testing.assert_allclose(orders, 2.0, atol=0.1)
+
+
+def test_l_stable_on_a_very_stiff_decay():
+    """One huge step of y' = -1e8 y must not blow up (L-stability: the stiff mode is damped)."""
+    term = diffrax.ODETerm(lambda t, y, args: -1e8 * y)
+    solution = diffrax.diffeqsolve(term, Ros23(), 0.0, 1.0, 1.0, jnp.asarray(1.0))
+    assert abs(float(solution.ys[-1])) < 1e-7
+
+
+def test_agrees_with_kvaerno5_on_a_stiff_fragment():
+    """A light fragment with strong pitch damping (eigenvalue ~ -300 1/s)."""
+    aero = dj.FullCircleAero(0.8, 1.0, 1.5, -0.3, -200.0)
+    body = dj.Body(0.5, 0.3, 0.05, aero, inertia=0.0041)
+    initial = dj.InitialConditions(0.0, 1000.0, 50.0, 0.3, 1.0, 5.0)
+    reference = dj.simulate(body, initial, solver="kvaerno5", rtol=1e-10, atol=1e-10).impact
+    rosenbrock = dj.simulate(body, initial, solver="ros23", rtol=1e-7, atol=1e-9).impact
+    assert dj.Status(int(rosenbrock.status)) is dj.Status.IMPACT
+    assert float(rosenbrock.x) == pytest.approx(float(reference.x), rel=1e-4)
+    assert float(rosenbrock.time) == pytest.approx(float(reference.time), rel=1e-4)
