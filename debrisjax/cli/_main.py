@@ -15,6 +15,7 @@ import importlib.metadata  # noqa: E402
 import pathlib  # noqa: E402
 import sys  # noqa: E402
 import tomllib  # noqa: E402
+import warnings  # noqa: E402
 
 _EXTRA_COMMANDS = []
 """Functions `register(subparsers)` of the commands defined in their own modules; each adds its
@@ -96,6 +97,11 @@ def _errors_as_nan() -> None:
         eqx_errors.EQX_ON_ERROR = "nan"
 
 
+def _plain_warnings() -> None:
+    """Warnings (e.g. a large validity indicator) as one `warning: ...` line each."""
+    warnings.formatwarning = lambda message, *args, **kwargs: f"warning: {message}\n"
+
+
 def _fail(message: str) -> int:
     print(f"error: {message}", file=sys.stderr)
     return 2
@@ -108,6 +114,7 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # --help, --version and usage errors
         return exc.code if isinstance(exc.code, int) else 2
     _enable_compilation_cache()
+    _plain_warnings()
     from debrisjax.io import ConfigError
 
     try:

@@ -12,6 +12,7 @@ import os
 import pathlib
 import re
 import tempfile
+import warnings
 
 import numpy as np
 
@@ -56,9 +57,12 @@ def summary_dict(flight: Flight, scenario) -> dict:
     angles in degrees), `debrisjax_version` and `config` (the scenario's resolved config)."""
     from .. import __version__
 
+    with warnings.catch_warnings():  # the caller has seen impact_summary's warnings already
+        warnings.simplefilter("ignore", UserWarning)
+        summary = impact_summary(flight.impact)
     return {
         "name": scenario.name,
-        **impact_summary(flight.impact),
+        **summary,
         "debrisjax_version": __version__,
         "config": scenario.resolved,
     }
