@@ -80,7 +80,7 @@ def body_of(case):
 
 
 def debrisjax_solver(case, solver, rtol, atol):
-    """A compiled function (gamma, alpha, rate) batch -> (impact x, status)."""
+    """A jitted function (gamma, alpha, rate) batch -> (impact x, status, solver steps)."""
     body = body_of(case)
 
     def one(gamma, alpha, rate):
@@ -88,7 +88,7 @@ def debrisjax_solver(case, solver, rtol, atol):
         impact = dj.simulate(
             body, initial, solver=solver, rtol=rtol, atol=atol, max_steps=200_000
         ).impact
-        return impact.x, impact.status
+        return impact.x, impact.status, impact.num_steps
 
     return jax.jit(jax.vmap(one))
 
@@ -99,9 +99,9 @@ def time_debrisjax(case, solver, gamma, alpha, rate, rtol=RTOL, atol=ATOL):
     compiled = debrisjax_solver(case, solver, rtol, atol).lower(*args).compile()
     compile_s = time.perf_counter() - start
     start = time.perf_counter()
-    x, status = jax.block_until_ready(compiled(*args))
+    x, status, steps = jax.block_until_ready(compiled(*args))
     run_s = time.perf_counter() - start
-    return compile_s, run_s, np.asarray(x), np.asarray(status)
+    return compile_s, run_s, np.asarray(x), np.asarray(status), float(np.mean(steps))
 
 
 def time_scipy(case, method, gamma, alpha, rate):
@@ -140,12 +140,15 @@ def main():
         "Radau": 5 if args.quick else 50,
         "BDF": 5 if args.quick else 50,
     }
-    jax_solvers = {"nonstiff": ["tsit5", "dopri8", "kvaerno5"], "stiff": ["tsit5", "kvaerno5"]}
+    jax_solvers = {
+        "nonstiff": ["tsit5", "dopri8", "kvaerno5"],
+        "stiff": ["tsit5", "kvaerno5", "ros23"],
+    }
     results = []
     for case_name, case in CASES.items():
         n_max = max(sizes)
         gamma, alpha, rate = samples(case, n_max)
-        _, _, reference, _ = time_debrisjax(case, "dopri8", gamma, alpha, rate, 1e-12, 1e-12)
+        reference = time_debrisjax(case, "dopri8", gamma, alpha, rate, 1e-12, 1e-12)[2]
         print(f"\n== {case_name}: reference impact range {np.mean(reference):.1f} m (mean)")
         print(
             f"{'method':22s} {'N':>6s} {'compile s':>10s} {'run s':>9s} {'traj/s':>10s}"

@@ -69,7 +69,8 @@ class Impact(eqx.Module):
     unwrapped angle of attack, full_rotations = floor(|alpha_change| / 2 pi), status (a
     `Status` code), validity: the validity indicator of an approximate model at impact (for
     the free-fall-coordinate models g t / V, the maximum over the fall; 0.0 for the exact
-    planar model; the approximation needs it << 1).
+    planar model; the approximation needs it << 1), num_steps: accepted solver steps over all
+    segments.
     """
 
     time: Float[Array, ""]
@@ -86,6 +87,7 @@ class Impact(eqx.Module):
     full_rotations: Int[Array, ""]
     status: Int[Array, ""]
     validity: Float[Array, ""]
+    num_steps: Int[Array, ""]
 
 
 VALIDITY_WARNING = 1.0
@@ -132,4 +134,5 @@ def impact_summary(impact: Impact) -> dict:
         "full_rotations": int(np.asarray(impact.full_rotations)),
         "status": status_label(impact.status),
         "validity_indicator": value("validity"),
+        "solver_steps": int(np.asarray(impact.num_steps)),
     }

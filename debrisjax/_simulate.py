@@ -13,6 +13,7 @@ from ._environment import Environment
 from ._gravity import AbstractGravity, ConstantGravity
 from ._initial import InitialConditions
 from ._results import Flight, Impact, Trajectory
+from ._solver_choice import choose_solver
 from ._solvers import resolve_solver
 from ._status import Status
 from ._validation import check_range, is_concrete
@@ -59,8 +60,10 @@ def simulate(
     - `model`: equations of motion (default the exact planar model; also `FreefallModel`,
       `ThirdOrderModel`); its hooks `check_environment` and `extra_event` (see
       `AbstractModel`) refuse environments and add events such as branch points.
-    - `solver`: a name in `debrisjax.SOLVERS` ("tsit5", "dopri8", "kvaerno5", ...) or a diffrax
-      solver; adaptive PID step-size control with relative/absolute tolerances `rtol`, `atol`.
+    - `solver`: a name in `debrisjax.SOLVERS` ("tsit5", "dopri8", "kvaerno5", "ros23", ...), a
+      diffrax solver, or "auto" (tsit5 or kvaerno5 from the stiffness of the body at release,
+      `debrisjax._solver_choice`; concrete inputs only); adaptive PID step-size control with
+      relative/absolute tolerances `rtol`, `atol`.
     - `max_time` [s]: the fall is abandoned (status "max_time") at this time.
     - `saveat`: `None` (impact summary only), an output step [s], or a 1-D array of times [s].
     - `max_steps`: solver steps allowed in each of the two phases (ascent, descent) and, for a
@@ -76,6 +79,8 @@ def simulate(
     env = Environment(atmosphere, wind, gravity, ground_altitude)
     _check_edges(initial, env, rtol, atol, max_time)
     model.check_environment(env)  # e.g. FreefallModel refuses wind shear, non-uniform gravity
+    if isinstance(solver, str) and solver.lower() == "auto":
+        solver = choose_solver(model, body, initial, env)
     times = _output_times(saveat, max_time)
     return _simulate(
         body,
@@ -188,6 +193,7 @@ def _flight(
     y_final,
     status,
     saved_samples,
+    num_steps,
 ):
     """The `Flight` from the end points of the solve and the samples at `times`."""
     observe = lambda t, y: model.observables(t, y, body, env)  # noqa: E731
@@ -216,6 +222,7 @@ def _flight(
         full_rotations=jnp.floor(jnp.abs(alpha_change) / (2 * jnp.pi)).astype(int),
         status=status.astype(int),
         validity=jnp.asarray(final.get("validity", 0.0), float),
+        num_steps=num_steps,
     )
     trajectory = None
     if times is not None:
@@ -370,7 +377,7 @@ def _solve_segments(
             reached | new_apogee,
         )
         saved = None if times is None else solution.ys[1]
-        return carry, (t0, saved)
+        return carry, (t0, saved, solution.stats["num_steps"])
 
     start = (
         jnp.zeros(()),
@@ -383,7 +390,7 @@ def _solve_segments(
         y0,
         jnp.zeros((), bool),
     )
-    carry, (t_starts, saved) = jax.lax.scan(segment, start, None, length=n_segments)
+    carry, (t_starts, saved, steps) = jax.lax.scan(segment, start, None, length=n_segments)
     t_final, y_final, ended, _, _, status, t_apogee, y_apogee, reached_apogee = carry
     # All segments used without an end: the last extra event was a restart.
     status = jnp.where(ended, status, extra_status)
@@ -416,4 +423,5 @@ def _solve_segments(
         y_final,
         status,
         saved_samples,
+        jnp.sum(steps),
     )

@@ -48,3 +48,20 @@ def test_agrees_with_kvaerno5_on_a_stiff_fragment():
     assert dj.Status(int(rosenbrock.status)) is dj.Status.IMPACT
     assert float(rosenbrock.x) == pytest.approx(float(reference.x), rel=1e-4)
     assert float(rosenbrock.time) == pytest.approx(float(reference.time), rel=1e-4)
+
+
+def test_auto_solver_picks_by_stiffness():
+    from debrisjax._environment import Environment
+    from debrisjax._solver_choice import STIFFNESS_THRESHOLD, stiffness_ratio
+
+    stiff_body = dj.Body(
+        0.5, 0.3, 0.05, dj.FullCircleAero(0.8, 1.0, 1.5, -0.3, -200.0), inertia=0.0041
+    )
+    stage = dj.Body(100.0, 2.0, 0.25, dj.FullCircleAero(0.5, 2.0, 10.0, -0.5, -20.0))
+    initial = dj.InitialConditions(0.0, 3000.0, 50.0, 0.3, 1.0, 5.0)
+    env, model = Environment(), dj.PlanarModel()
+    assert stiffness_ratio(model, stiff_body, initial, env) > STIFFNESS_THRESHOLD
+    assert stiffness_ratio(model, stage, initial, env) < STIFFNESS_THRESHOLD
+    auto = dj.simulate(stage, initial, solver="auto").impact
+    explicit = dj.simulate(stage, initial, solver="tsit5").impact
+    assert float(auto.x) == float(explicit.x)

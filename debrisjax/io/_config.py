@@ -228,7 +228,7 @@ def _read_simulation(reader: Reader, data) -> dict:
     sim = {
         "model": reader.choice(t, p, "model", tuple(MODELS), "planar"),
         **_read_branch(reader, t),
-        "solver": reader.choice(t, p, "solver", tuple(SOLVERS), "tsit5"),
+        "solver": reader.choice(t, p, "solver", (*SOLVERS, "auto"), "tsit5"),
         "rtol": reader.quantity(t, p, "rtol", "dimensionless", 1e-8),
         "atol": reader.quantity(t, p, "atol", "dimensionless", 1e-8),
         "max_time": reader.quantity(t, p, "max_time", "time", 3600.0),
