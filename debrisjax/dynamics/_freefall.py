@@ -41,6 +41,31 @@ def uniform_gravity(env: Environment):
     return env.gravity(0.0)
 
 
+def freefall_observables(t, x, z, speed, gamma, theta, q, env: Environment) -> dict:
+    """Observables of a free-fall-coordinate state: position X, Z [m], the model's speed V
+    [m/s] and path angle gamma [rad], pitch angle theta [rad] and rate q [rad/s] at time t [s].
+    `u`, `w`, `airspeed` are the TRUE ground velocity and airspeed; `validity` = g t / V."""
+    g = uniform_gravity(env)
+    u_air = speed * jnp.cos(gamma)
+    w = speed * jnp.sin(gamma) - g * t
+    positive = speed > 0
+    validity = jnp.where(positive, g * t / jnp.where(positive, speed, 1.0), jnp.inf)
+    return dict(
+        x=x,
+        z=z,
+        u=env.wind(z) + u_air,
+        w=w,
+        airspeed=safe_norm(u_air, w),
+        gamma=jnp.arctan2(jnp.sin(gamma), jnp.cos(gamma)),
+        theta=theta,
+        q=q,
+        alpha=jnp.arctan2(jnp.sin(theta - gamma), jnp.cos(theta - gamma)),
+        density=env.atmosphere.density(z),
+        model_speed=speed,
+        validity=jnp.where(t > 0, validity, 0.0),
+    )
+
+
 class FreefallState(eqx.Module):
     """Altitude-independent free-fall-coordinate state (scalars):
 
@@ -110,27 +135,8 @@ class FreefallModel(AbstractModel):
         )
 
     def observables(self, t, state: FreefallState, body: Body, env: Environment):
-        u_air = state.speed * jnp.cos(state.gamma)
-        w = self.vertical_speed(t, state, body, env)
-        g = uniform_gravity(env)
-        v = state.speed
-        positive = v > 0
-        validity = jnp.where(positive, g * t / jnp.where(positive, v, 1.0), jnp.inf)
-        return dict(
-            x=state.x,
-            z=state.z,
-            u=env.wind(state.z) + u_air,
-            w=w,
-            airspeed=safe_norm(u_air, w),
-            gamma=jnp.arctan2(jnp.sin(state.gamma), jnp.cos(state.gamma)),
-            theta=state.theta,
-            q=state.q,
-            alpha=jnp.arctan2(
-                jnp.sin(state.theta - state.gamma), jnp.cos(state.theta - state.gamma)
-            ),
-            density=env.atmosphere.density(state.z),
-            model_speed=v,
-            validity=jnp.where(t > 0, validity, 0.0),
+        return freefall_observables(
+            t, state.x, state.z, state.speed, state.gamma, state.theta, state.q, env
         )
 
     def altitude(self, t, state: FreefallState):

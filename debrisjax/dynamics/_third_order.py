@@ -11,8 +11,11 @@ from .._initial import InitialConditions
 from .._status import Status
 from ..atmosphere import ConstantDensity
 from ._abstract import AbstractModel
-from ._freefall import check_uniform_gravity_constant_wind, uniform_gravity
-from ._safe import safe_norm
+from ._freefall import (
+    check_uniform_gravity_constant_wind,
+    freefall_observables,
+    uniform_gravity,
+)
 
 BRANCHES = ("physical", "plus", "minus")
 
@@ -212,27 +215,8 @@ class ThirdOrderModel(AbstractModel):
 
     def observables(self, t, state: ThirdOrderState, body: Body, env: Environment):
         v, k, c_l, _ = self._speed(state, body, env)
-        u_air = v * jnp.cos(state.gamma)
-        w = v * jnp.sin(state.gamma) - uniform_gravity(env) * t
-        theta = state.alpha + state.gamma
-        positive = v > 0
-        validity = jnp.where(
-            positive, uniform_gravity(env) * t / jnp.where(positive, v, 1.0), jnp.inf
-        )
-        return dict(
-            x=state.x,
-            z=state.z,
-            u=env.wind(state.z) + u_air,
-            w=w,
-            airspeed=safe_norm(u_air, w),
-            gamma=jnp.arctan2(jnp.sin(state.gamma), jnp.cos(state.gamma)),
-            theta=theta,
-            q=state.alpha_dot + k * v * c_l,
-            alpha=jnp.arctan2(jnp.sin(state.alpha), jnp.cos(state.alpha)),
-            density=env.atmosphere.density(state.z),
-            model_speed=v,
-            validity=jnp.where(t > 0, validity, 0.0),
-        )
+        theta, q = state.alpha + state.gamma, state.alpha_dot + k * v * c_l
+        return freefall_observables(t, state.x, state.z, v, state.gamma, theta, q, env)
 
     def altitude(self, t, state: ThirdOrderState):
         return state.z
