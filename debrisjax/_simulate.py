@@ -22,6 +22,7 @@ from .atmosphere import USSA76, AbstractAtmosphere
 from .dynamics import AbstractModel, PlanarModel
 
 _APOGEE, _SKIPPED = -1, -2  # phase codes beside the `Status` values
+_IDLE_SPAN = 1e-6  # [s] span of a segment that has nothing left to integrate
 
 DEFAULT_ROOT_FINDER = optx.Bisection(rtol=1e-12, atol=1e-9, flip=True)
 """Root finder of the ground and apogee events. It stops when the bracket is below
@@ -335,8 +336,11 @@ def _solve_segments(
     def segment(carry, _):
         t0, y_start, ended, climbing, used, status, t_apo, y_apo, reached = carry
         active = ~ended
-        solution = solve(t0, jnp.where(active, t_end, t0), y_start, climbing)
-        t1 = solution.ts[0][-1]
+        # An idle segment still spans _IDLE_SPAN: a zero-length solve would keep its output
+        # times pending, and under vmap its masked save loop would run over every output time
+        # at every step of the other elements (100-800x slower). Its result is discarded.
+        solution = solve(t0, jnp.where(active, t_end, t0 + _IDLE_SPAN), y_start, climbing)
+        t1 = jnp.where(active, solution.ts[0][-1], t0)
         y1 = jax.tree_util.tree_map(lambda leaf: leaf[-1], solution.ys[0])
         event = solution.result == diffrax.RESULTS.event_occurred
         hit_extra = jnp.zeros((), bool)
@@ -359,6 +363,7 @@ def _solve_segments(
             ),
         )
         code = jnp.where(active, code, _SKIPPED)
+        y1 = jax.tree_util.tree_map(lambda a, b: jnp.where(active, a, b), y1, y_start)
         y_next = y1
         if restarts > 0:
             y_next = jax.lax.cond(

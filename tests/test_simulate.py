@@ -108,14 +108,21 @@ def test_mixed_batch_climbing_and_descending():
 
     def run(gamma, max_time):
         initial = dj.InitialConditions(0.0, 6000.0, 200.0, gamma, 0.2, 0.0)
-        return dj.simulate(make_body(), initial, max_time=max_time).impact
+        return dj.simulate(make_body(), initial, max_time=max_time, saveat=jnp.arange(0, 90.0))
 
     batched = jax.vmap(run)(gammas, max_times)
-    assert [int(s) for s in batched.status] == [0, 0, 0, int(dj.Status.MAX_TIME)]
-    for i in range(3):
+    assert [int(s) for s in batched.impact.status] == [0, 0, 0, int(dj.Status.MAX_TIME)]
+    for i in range(4):
         single = run(gammas[i], max_times[i])
-        np.testing.assert_allclose(batched.x[i], single.x, rtol=1e-10)
-        np.testing.assert_allclose(batched.apogee[i], single.apogee, rtol=1e-10)
+        np.testing.assert_allclose(batched.impact.x[i], single.impact.x, rtol=1e-10)
+        np.testing.assert_allclose(batched.impact.apogee[i], single.impact.apogee, rtol=1e-10)
+        valid = np.asarray(single.trajectory.valid)
+        np.testing.assert_allclose(
+            np.asarray(batched.trajectory.z[i])[valid],
+            np.asarray(single.trajectory.z)[valid],
+            rtol=1e-10,
+            atol=1e-8,
+        )
 
 
 def test_samples_of_a_fall_stopped_while_climbing():
