@@ -152,7 +152,7 @@ def main():
         print(f"\n== {case_name}: reference impact range {np.mean(reference):.1f} m (mean)")
         print(
             f"{'method':22s} {'N':>6s} {'compile s':>10s} {'run s':>9s} {'traj/s':>10s}"
-            f" {'max |dx| m':>11s}"
+            f" {'max |dx| m':>11s} {'steps':>7s}"
         )
         for method, n in scipy_n.items():
             run_s, x, steps = time_scipy(case, method, gamma[:n], alpha[:n], rate[:n])
@@ -170,11 +170,11 @@ def main():
             results.append(row)
             print(
                 f"{row['method']:22s} {n:6d} {0.0:10.2f} {run_s:9.3f} {n / run_s:10.1f}"
-                f" {error:11.2e}"
+                f" {error:11.2e} {steps:7.0f}"
             )
         for solver in jax_solvers[case_name]:
             for n in sizes:
-                compile_s, run_s, x, status = time_debrisjax(
+                compile_s, run_s, x, status, steps = time_debrisjax(
                     case, solver, gamma[:n], alpha[:n], rate[:n]
                 )
                 error = float(np.nanmax(np.abs(x - reference[:n])))
@@ -186,12 +186,13 @@ def main():
                     run_s=run_s,
                     per_s=n / run_s,
                     max_range_error_m=error,
+                    mean_steps=steps,
                     failures=int(np.sum(status != 0)),
                 )
                 results.append(row)
                 print(
                     f"{row['method']:22s} {n:6d} {compile_s:10.2f} {run_s:9.3f}"
-                    f" {n / run_s:10.1f} {error:11.2e}"
+                    f" {n / run_s:10.1f} {error:11.2e} {steps:7.0f}"
                 )
     print(
         "wrote",
