@@ -1,11 +1,14 @@
 """`simulate`: one body's fall from release to ground impact, on diffrax."""
 
+from typing import NamedTuple
+
 import diffrax
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
 import optimistix as optx
+from jaxtyping import Array, PyTree
 
 from ._angles import unwrap_series, wrap_angle
 from ._body import Body
@@ -160,7 +163,7 @@ def _simulate(
     physical = body.is_physical() & finite_initial
     y0 = model.initial_state(body, initial, env)
     t_end = jnp.where(physical, max_time, 0.0)  # a non-physical input is not integrated
-    return _solve_segments(
+    ends = _solve_segments(
         body,
         initial,
         env,
@@ -177,26 +180,26 @@ def _simulate(
         adjoint=adjoint,
         root_finder=root_finder,
     )
+    return _flight(body, initial, env, model, times, y0, ends)
 
 
-def _flight(
-    body,
-    initial,
-    env,
-    model,
-    times,
-    y0,
-    t_apogee,
-    y_apogee,
-    reached_apogee,
-    apogee_altitude,
-    t_final,
-    y_final,
-    status,
-    saved_samples,
-    num_steps,
-):
+class _SolveEnds(NamedTuple):
+    """What the segment scan hands to `_flight` (scalars, or PyTrees of the model's state)."""
+
+    t_apogee: Array
+    y_apogee: PyTree
+    reached_apogee: Array
+    apogee_altitude: Array
+    t_final: Array
+    y_final: PyTree
+    status: Array
+    samples: PyTree | None
+    num_steps: Array
+
+
+def _flight(body, initial, env, model, times, y0, ends: _SolveEnds):
     """The `Flight` from the end points of the solve and the samples at `times`."""
+    t_apogee, y_apogee, reached_apogee, apogee_altitude, t_final, y_final, status = ends[:7]
     observe = lambda t, y: model.observables(t, y, body, env)  # noqa: E731
     start, at_apogee, final = (
         observe(0.0, y0),
@@ -223,11 +226,11 @@ def _flight(
         full_rotations=jnp.floor(jnp.abs(alpha_change) / (2 * jnp.pi)).astype(int),
         status=status.astype(int),
         validity=jnp.asarray(final.get("validity", 0.0), float),
-        num_steps=num_steps,
+        num_steps=ends.num_steps,
     )
     trajectory = None
     if times is not None:
-        trajectory = _trajectory(times, saved_samples, t_final, y_final, initial, observe)
+        trajectory = _trajectory(times, ends.samples, t_final, y_final, initial, observe)
     return Flight(impact=impact, trajectory=trajectory)
 
 
@@ -413,13 +416,7 @@ def _solve_segments(
         index = jnp.maximum(jnp.sum(t_starts[:, None] <= times[None, :], axis=0) - 1, 0)
         columns = jnp.arange(times.shape[0])
         saved_samples = jax.tree_util.tree_map(lambda leaf: leaf[index, columns], saved)
-    return _flight(
-        body,
-        initial,
-        env,
-        model,
-        times,
-        y0,
+    return _SolveEnds(
         t_apogee,
         y_apogee,
         reached_apogee,
