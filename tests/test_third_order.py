@@ -148,3 +148,43 @@ def test_environment_checks():
         )
     with pytest.raises(ValueError, match="branch"):
         dj.ThirdOrderModel("both")
+
+
+def test_cli_reports_the_matching_label_and_branch_point(tmp_path):
+    """`debrisjax simulate` of a fixed-label run: status branch_point, its time, and the label
+    whose root is V0 at t = 0."""
+    import json
+
+    from debrisjax.cli import main
+
+    config = tmp_path / "third_order.toml"
+    config.write_text(
+        """
+[body]
+preset = "sounding_rocket_stage"
+[body.aero]
+model = "linear"
+CD0 = 0.4
+CL_alpha = 2.0
+CM_alpha = -0.1
+[initial]
+altitude = "10 km"
+speed = "300 m/s"
+flight_path_angle = "30 deg"
+angle_of_attack = "5 deg"
+[atmosphere]
+model = "constant"
+density = "0.4 kg/m^3"
+[simulation]
+model = "freefall_third_order"
+branch = "minus"
+max_time = "20 s"
+output_step = "1 s"
+"""
+    )
+    assert main(["simulate", str(config), "--out", str(tmp_path), "--no-plots"]) == 1
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["status"] == "branch_point"
+    assert summary["branch"] == "minus"
+    assert summary["label_matching_v0"] in ("plus", "minus")
+    assert summary["branch_point_time_s"] == summary["impact_time_s"] > 0

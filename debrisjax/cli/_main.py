@@ -151,8 +151,7 @@ def _flatten(table: dict, prefix: str = ""):
 
 
 def _simulate(args) -> int:
-    from debrisjax import impact_summary
-    from debrisjax.io import load_scenarios, write_summary_json, write_trajectory_csv
+    from debrisjax.io import load_scenarios, summary_dict, write_summary_json, write_trajectory_csv
 
     scenarios = load_scenarios(args.config)
     args.out.mkdir(parents=True, exist_ok=True)  # fail before the simulation, not after
@@ -160,7 +159,7 @@ def _simulate(args) -> int:
         return _simulate_batch(scenarios, args)
     scenario = scenarios[0]
     flight = scenario.simulate()
-    summary = impact_summary(flight.impact)
+    summary = summary_dict(flight, scenario)
     paths = [
         write_summary_json(args.out / "summary.json", flight, scenario),
         write_trajectory_csv(args.out / "trajectory.csv", flight.trajectory),
@@ -177,6 +176,13 @@ def _simulate(args) -> int:
     print(f"  impact speed  {summary['impact_speed_mps']:.2f} m/s")
     print(f"  apogee        {summary['apogee_m'] / 1e3:.4f} km")
     print(f"  regime        {summary['regime']} ({summary['full_rotations']} full rotations)")
+    if "label_matching_v0" in summary:
+        print(
+            f"  branch        {summary['branch']} (the label whose root is V0 at t = 0: "
+            f"{summary['label_matching_v0']})"
+        )
+        if summary["branch_point_time_s"] is not None:
+            print(f"  branch point  {summary['branch_point_time_s']:.6f} s")
     print("wrote:")
     for path in paths:
         print(f"  {path}")

@@ -57,20 +57,39 @@ def summary_dict(flight: Flight, scenario) -> dict:
     angles in degrees), `debrisjax_version` and `config` (the scenario's resolved config)."""
     from .. import __version__
 
-    with warnings.catch_warnings():  # the caller has seen impact_summary's warnings already
-        warnings.simplefilter("ignore", UserWarning)
-        summary = impact_summary(flight.impact)
     return {
         "name": scenario.name,
-        **summary,
+        **impact_summary(flight.impact),
+        **_third_order_labels(flight, scenario),
         "debrisjax_version": __version__,
         "config": scenario.resolved,
     }
 
 
+def _third_order_labels(flight: Flight, scenario) -> dict:
+    """For the third-order form: its branch, the fixed root label whose root is V0 at t = 0,
+    and the branch-point time of a fixed-label run that ended there."""
+    if scenario.model != "freefall_third_order":
+        return {}
+    from .._status import Status
+    from ..dynamics import matching_label
+
+    ended_at_branch_point = int(np.asarray(flight.impact.status)) == Status.BRANCH_POINT
+    return {
+        "branch": scenario.branch,
+        "label_matching_v0": matching_label(
+            scenario.body, scenario.initial, scenario.environment()
+        ),
+        "branch_point_time_s": float(flight.impact.time) if ended_at_branch_point else None,
+    }
+
+
 def write_summary_json(path, flight: Flight, scenario) -> pathlib.Path:
     """Write `summary_dict(flight, scenario)` as JSON (non-finite numbers as null)."""
-    text = json.dumps(_finite_or_none(summary_dict(flight, scenario)), indent=2, allow_nan=False)
+    with warnings.catch_warnings():  # the caller has seen impact_summary's warnings already
+        warnings.simplefilter("ignore", UserWarning)
+        summary = summary_dict(flight, scenario)
+    text = json.dumps(_finite_or_none(summary), indent=2, allow_nan=False)
     return atomic_write(path, text + "\n")
 
 
