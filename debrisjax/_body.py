@@ -18,6 +18,14 @@ def default_pitch_inertia(mass, length, radius):
     return mass * (3.0 * radius**2 + length**2) / 12.0
 
 
+def aerodynamic_constants(body, rho):
+    """k = rho S / (2 m) [1/m] and qa = rho S l / (2 I) [1/m^2] of the free-fall-coordinate
+    equations (docs/model.md section 3) at air density rho [kg/m^3]."""
+    k = rho * body.reference_area / (2.0 * body.mass)
+    qa = rho * body.reference_area * body.length / (2.0 * body.inertia)
+    return k, qa
+
+
 class Body(eqx.Module):
     """A fragment: mass m [kg], length l [m], radius r [m], reference area S [m^2] (default
     pi r^2), pitch inertia I about the centre of mass [kg m^2] (default: solid cylinder,

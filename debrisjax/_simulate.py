@@ -70,8 +70,8 @@ def simulate(
       relative/absolute tolerances `rtol`, `atol`.
     - `max_time` [s]: the fall is abandoned (status "max_time") at this time.
     - `saveat`: `None` (impact summary only), an output step [s], or a 1-D array of times [s].
-    - `max_steps`: solver steps allowed in each of the two phases (ascent, descent) and, for a
-      model with an extra event, in each segment between restarts.
+    - `max_steps`: solver steps allowed in each segment (ascent, descent and, for a model with
+      an extra event, each stretch between restarts).
     - `adjoint`: diffrax adjoint; `diffrax.ForwardMode()` for `jax.jacfwd`/`jax.jvp`, the default
       `RecursiveCheckpointAdjoint` for `jax.grad`.
 

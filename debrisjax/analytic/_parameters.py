@@ -4,6 +4,7 @@ import equinox as eqx
 import jax.numpy as jnp
 from jaxtyping import Array
 
+from .._body import aerodynamic_constants
 from .._validation import check_range, is_concrete
 from ..aero import FullCircleAero, LinearAero
 from ..atmosphere import AbstractAtmosphere, ConstantDensity
@@ -84,10 +85,10 @@ class SmallAngleParameters(eqx.Module):
             )
         check_range("atmosphere.density", rho, low=0.0, unit="kg/m^3")
         rho = _as_float(rho)
-        area = body.reference_area
+        k, qa = aerodynamic_constants(body, rho)
         return cls(
-            k=rho * area / (2.0 * body.mass),
-            qa=rho * area * body.length / (2.0 * body.inertia),
+            k=k,
+            qa=qa,
             CD0=aero.CD0,
             CL_alpha=aero.CL_alpha,
             CM_alpha=aero.CM_alpha,

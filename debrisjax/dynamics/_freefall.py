@@ -5,7 +5,7 @@ import jax.numpy as jnp
 import numpy as np
 from jaxtyping import Array
 
-from .._body import Body
+from .._body import Body, aerodynamic_constants
 from .._environment import Environment
 from .._gravity import ConstantGravity
 from .._initial import InitialConditions
@@ -121,8 +121,7 @@ class FreefallModel(AbstractModel):
         alpha = state.theta - state.gamma
         c_l, c_d, c_m = body.aero.coefficients(alpha)
         rho = env.atmosphere.density(state.z)
-        k = rho * body.reference_area / (2.0 * body.mass)
-        qa = rho * body.reference_area * body.length / (2.0 * body.inertia)
+        k, qa = aerodynamic_constants(body, rho)
         v = state.speed
         g = uniform_gravity(env)
         return FreefallState(

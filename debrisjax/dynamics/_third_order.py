@@ -5,7 +5,7 @@ import jax
 import jax.numpy as jnp
 from jaxtyping import Array
 
-from .._body import Body
+from .._body import Body, aerodynamic_constants
 from .._environment import Environment
 from .._initial import InitialConditions
 from .._status import Status
@@ -33,10 +33,8 @@ def _safe_sqrt(x):
 
 
 def _constants(body: Body, env: Environment, z):
-    rho = env.atmosphere.density(z)
-    k = rho * body.reference_area / (2.0 * body.mass)
-    qa = rho * body.reference_area * body.length / (2.0 * body.inertia)
-    return k, qa
+    """(k, qa) at altitude z [m]."""
+    return aerodynamic_constants(body, env.atmosphere.density(z))
 
 
 def quadratic_coefficients(body: Body, k, qa, alpha, alpha_dot):
