@@ -341,7 +341,7 @@ def _solve_segments(
         active = ~ended
         # An idle segment still spans _IDLE_SPAN: a zero-length solve would keep its output
         # times pending, and under vmap its masked save loop would run over every output time
-        # at every step of the other elements (100-800x slower). Its result is discarded.
+        # at every step of the other elements (measured 50-800x slower). Its result is discarded.
         solution = solve(t0, jnp.where(active, t_end, t0 + _IDLE_SPAN), y_start, climbing)
         t1 = jnp.where(active, solution.ts[0][-1], t0)
         y1 = jax.tree_util.tree_map(lambda leaf: leaf[-1], solution.ys[0])
