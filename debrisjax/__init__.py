@@ -39,6 +39,7 @@ from .atmosphere import USSA76 as USSA76  # noqa: E402
 from .atmosphere import AbstractAtmosphere as AbstractAtmosphere  # noqa: E402
 from .atmosphere import ConstantDensity as ConstantDensity  # noqa: E402
 from .atmosphere import Exponential as Exponential  # noqa: E402
+from .atmosphere import ScaledAtmosphere as ScaledAtmosphere  # noqa: E402
 from .dynamics import FreefallModel as FreefallModel  # noqa: E402
 from .dynamics import PlanarModel as PlanarModel  # noqa: E402
 from .dynamics import ThirdOrderModel as ThirdOrderModel  # noqa: E402

@@ -16,16 +16,22 @@ Schema (a plain number is SI; a string carries units, e.g. "10 km", "30 deg"):
                   left out when body.cp_cm_distance is given: CM_alpha = -CL_alpha d / l
     [initial]     x = 0, altitude, speed, flight_path_angle, angle_of_attack, pitch_rate = 0
     [atmosphere]  model = "ussa76" (default) | "constant" (density)
-                        | "exponential" (density at z = 0, scale_height)
+                        | "exponential" (density at z = 0, scale_height);
+                  density_scale = 1 multiplies the model's density (all models)
     [wind]        speed (constant, default 0) or profile (CSV: altitude [m], speed [m/s])
     [simulation]  model = "planar" | "freefall" | "freefall_third_order" (branch = "physical"
                   | "plus" | "minus", third order only), solver = "tsit5", rtol = 1e-8, atol = 1e-8,
                   max_time = "1 h", output_step = "0.1 s", gravity = "constant" | "inverse_square",
                   ground_altitude = 0, max_steps = 65536
+    [site]        latitude, longitude, azimuth = 0 (of the downrange axis, from north,
+                  clockwise): places impact points on the WGS84 ellipsoid
+    [dispersion]  a distribution for any key of `Scenario.parameters()`: see
+                  `debrisjax.io._dispersion`
 """
 
 import dataclasses
 import importlib.resources
+import math
 import pathlib
 import tomllib
 
@@ -40,11 +46,14 @@ from .. import (
     InitialConditions,
     simulate,
 )
+from ..distributions import Dispersion
+from ..distributions._dispersion import no_dispersion
+from ._dispersion import read_dispersion
 from ._errors import ConfigError
 from ._schema import Reader, core_errors
 from ._sections import GRAVITY, read_atmosphere, read_body, read_initial, read_wind
 
-TOP_KEYS = ("name", "body", "initial", "atmosphere", "wind", "simulation")
+TOP_KEYS = ("name", "body", "initial", "atmosphere", "wind", "simulation", "dispersion", "site")
 SIMULATION_KEYS = (
     "model",
     "branch",
@@ -97,6 +106,20 @@ class Scenario:
     branch: str | None = None
     batch_index: int | None = None
     """Position of the body in a `[[body]]` batch config; `None` for a single `[body]`."""
+    dispersion: Dispersion = dataclasses.field(default_factory=no_dispersion)
+    """Distributions of uncertain parameters ([dispersion]); empty when not given."""
+    site: dict | None = None
+    """[site] launch site: latitude, longitude [rad] and azimuth [rad from north, clockwise]
+    of the downrange axis, or `None` (impact points are then local only)."""
+    derived: frozenset = frozenset()
+    """Key paths the config computed from others (default inertia, reference area, CM_alpha
+    from cp_cm_distance); `build_case` re-derives them from new values."""
+
+    def parameters(self) -> dict[str, float]:
+        """Every continuous parameter as {config key path: SI value}; see `build_case`."""
+        from ._parameters import parameters
+
+        return parameters(self)
 
     def dynamics(self):
         """The model of motion (`debrisjax.dynamics`) named by [simulation] model."""
@@ -200,7 +223,7 @@ def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenari
         "wind": wind_resolved,
         "simulation": sim,
     }
-    return Scenario(
+    scenario = Scenario(
         name=name,
         body=body,
         initial=initial,
@@ -218,7 +241,38 @@ def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenari
         resolved=resolved,
         units=dict(reader.units),
         branch=sim.get("branch"),
+        derived=frozenset(reader.derived),
     )
+    site = _read_site(reader, data["site"]) if "site" in data else None
+    if site is not None:
+        resolved["site"] = site
+    if "dispersion" not in data:
+        return dataclasses.replace(scenario, site=site)
+    dispersion, dispersion_resolved = read_dispersion(scenario, data["dispersion"])
+    resolved["dispersion"] = dispersion_resolved
+    return dataclasses.replace(scenario, dispersion=dispersion, site=site)
+
+
+def _read_site(reader: Reader, data) -> dict:
+    """[site] -> latitude, longitude, azimuth [rad], each range-checked."""
+    t = reader.table(
+        data, "site", ("latitude", "longitude", "azimuth"), required=("latitude", "longitude")
+    )
+    site = {
+        "latitude": reader.quantity(t, "site", "latitude", "angle"),
+        "longitude": reader.quantity(t, "site", "longitude", "angle"),
+        "azimuth": reader.quantity(t, "site", "azimuth", "angle", 0.0),
+    }
+    limits = {"latitude": 90.0, "longitude": 180.0, "azimuth": 360.0}
+    for key, limit in limits.items():
+        low = 0.0 if key == "azimuth" else -limit
+        if not math.radians(low) <= site[key] <= math.radians(limit):
+            raise ConfigError(
+                f"site.{key} = {math.degrees(site[key]):.6g} deg: must be in "
+                f"[{low:g}, {limit:g}] deg",
+                key=f"site.{key}",
+            )
+    return site
 
 
 def _read_simulation(reader: Reader, data) -> dict:

@@ -44,11 +44,13 @@ def core_errors(key: str):
 
 class Reader:
     """Reads values out of config tables; `base_dir` resolves relative file paths, `units`
-    collects the SI unit of every resolved quantity by key path."""
+    collects the SI unit of every resolved quantity by key path, `derived` the key paths whose
+    values were computed from other keys (e.g. a default inertia from mass and sizes)."""
 
     def __init__(self, base_dir: pathlib.Path):
         self.base_dir = pathlib.Path(base_dir)
         self.units: dict[str, str] = {}
+        self.derived: set[str] = set()
 
     def table(self, data, path: str, keys, *, required=(), context: str = "") -> dict:
         """`data` checked to be a table whose keys are all in `keys` and include `required`."""

@@ -19,6 +19,7 @@ from .. import (
     InverseSquareGravity,
     LinearAero,
     ProfileWind,
+    ScaledAtmosphere,
     TabulatedAero,
 )
 from ._errors import ConfigError
@@ -51,10 +52,11 @@ INITIAL_KEYS = {
     "pitch_rate": "angular_rate",
 }
 ATMOSPHERE_KEYS = {
-    "ussa76": (),
-    "constant": ("density",),
-    "exponential": ("density", "scale_height"),
+    "ussa76": ("density_scale",),
+    "constant": ("density", "density_scale"),
+    "exponential": ("density", "scale_height", "density_scale"),
 }
+"""[atmosphere] keys by model; density_scale (default 1) multiplies the model's density."""
 _AERO_MODELS = {"full_circle": FullCircleAero, "linear": LinearAero, "constant": ConstantDragAero}
 GRAVITY = {"constant": ConstantGravity, "inverse_square": InverseSquareGravity}
 
@@ -71,6 +73,11 @@ def read_body(reader: Reader, data) -> tuple[Body, dict]:
     mass, length, radius = q("mass", "mass"), q("length", "length"), q("radius", "length")
     area, inertia = q("reference_area", "area", None), q("inertia", "inertia", None)
     d = q("cp_cm_distance", "length", None)
+    reader.derived.update(
+        f"body.{key}"
+        for key, value in [("reference_area", area), ("inertia", inertia)]
+        if value is None
+    )
     aero, aero_resolved = read_aero(reader, t["aero"], d, length)
     with core_errors("body"):
         body = Body(
@@ -136,6 +143,7 @@ def read_aero(reader: Reader, data, cp_cm_distance, length):
         for key in keys
     }
     if "CM_alpha" in values and values["CM_alpha"] is None:
+        reader.derived.add(f"{path}.CM_alpha")
         if cp_cm_distance is None:
             raise ConfigError(
                 f"{path}.CM_alpha is missing: expected a slope per angle (e.g. -0.1 per rad), "
@@ -176,17 +184,35 @@ def read_atmosphere(reader: Reader, data):
     model = reader.choice(data, "atmosphere", "model", tuple(ATMOSPHERE_KEYS), "ussa76")
     keys = ATMOSPHERE_KEYS[model]
     t = reader.table(data, "atmosphere", ("model", *keys), context=f" for model '{model}'")
-    values = {"density": reader.quantity(t, "atmosphere", "density", "density")} if keys else {}
-    if "scale_height" in keys:
-        values["scale_height"] = reader.quantity(t, "atmosphere", "scale_height", "length")
+    dims = {"density": "density", "scale_height": "length", "density_scale": "dimensionless"}
+    defaults = {"density_scale": 1.0}
+    values = {
+        key: reader.quantity(t, "atmosphere", key, dims[key], defaults.get(key, REQUIRED))
+        for key in keys
+    }
+    if not values["density_scale"] > 0.0:
+        raise ConfigError(
+            f"atmosphere.density_scale = {values['density_scale']!r}: must be positive "
+            "(1 is the model's own density)",
+            key="atmosphere.density_scale",
+        )
     with core_errors("atmosphere"):
-        if model == "ussa76":
-            atmosphere = USSA76()
-        elif model == "constant":
-            atmosphere = ConstantDensity(values["density"])
-        else:
-            atmosphere = Exponential(values["density"], values["scale_height"])
+        atmosphere = build_atmosphere(model, values)
     return atmosphere, {"model": model, **values}
+
+
+def build_atmosphere(model: str, values: dict):
+    """The atmosphere of [atmosphere] `model` from its resolved SI `values` (traceable). The
+    density scale is folded into the density of the constant and exponential models, so that
+    their types (which the third-order model checks) do not change."""
+    scale = values["density_scale"]
+    if model == "constant":
+        return ConstantDensity(values["density"] * scale)
+    if model == "exponential":
+        return Exponential(values["density"] * scale, values["scale_height"])
+    if isinstance(scale, float) and scale == 1.0:
+        return USSA76()
+    return ScaledAtmosphere(USSA76(), scale)
 
 
 def read_wind(reader: Reader, data):

@@ -1,0 +1,123 @@
+"""The compute core of Monte Carlo runs: per-sample draws and fixed-width vmapped solves.
+
+Reproducibility: sample `i` of seed `s` draws its parameters from `fold_in(key(s), i)`, and
+every solve runs in blocks of exactly `lanes` fragments (padded with copies of a real
+sample, whose results are dropped), so one compiled program serves every chunk and a
+sample's result does not depend on the chunk size, the run split or the worker count.
+"""
+
+import equinox as eqx
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from .._constants import G0
+from ..io._parameters import build_case, fixed_solver, simulate_case
+
+OUTPUTS = {
+    "impact_time": ("s", lambda i: i.time),
+    "impact_x": ("m", lambda i: i.x),
+    "impact_speed": ("m/s", lambda i: i.speed),
+    "impact_airspeed": ("m/s", lambda i: i.airspeed),
+    "impact_flight_path_angle": ("rad", lambda i: i.flight_path_angle),
+    "impact_pitch_angle": ("rad", lambda i: i.pitch_angle),
+    "impact_kinetic_energy": ("J", lambda i: i.kinetic_energy),
+    "apogee": ("m", lambda i: i.apogee),
+    "alpha_change": ("rad", lambda i: i.alpha_change),
+    "full_rotations": ("", lambda i: i.full_rotations),
+    "status": ("", lambda i: i.status),
+    "validity": ("", lambda i: i.validity),
+    "num_steps": ("", lambda i: i.num_steps),
+}
+"""Output column -> (SI unit, field of `debrisjax.Impact`)."""
+
+DEFAULT_LANES = 64
+"""Fragments per compiled vmapped solve."""
+
+
+def sample_keys(seed: int, sample_ids) -> jax.Array:
+    """The PRNG key of each sample: `fold_in(key(seed), sample_id)`, shape (k,)."""
+    ids = jnp.asarray(np.asarray(sample_ids, dtype=np.uint32))
+    return jax.vmap(jax.random.fold_in, in_axes=(None, 0))(jax.random.key(seed), ids)
+
+
+@eqx.filter_jit
+def _draw(dispersion, keys):
+    return jax.vmap(dispersion.sample)(keys)
+
+
+def draw_samples(dispersion, seed: int, sample_ids) -> dict[str, np.ndarray]:
+    """Every dispersed parameter of the given samples: {key path: (k,) SI values}."""
+    if dispersion.empty() or len(sample_ids) == 0:
+        return {name: np.zeros(0) for name in dispersion.names}
+    values = _draw(dispersion, sample_keys(seed, sample_ids))
+    return {name: np.asarray(values[name]) for name in dispersion.names}
+
+
+def expected_flight_time(scenario, values: dict[str, np.ndarray]) -> np.ndarray:
+    """A cheap estimate of each sample's fall time [s], shape (k,), to group similar samples.
+
+    Climb V sin(gamma) / g, then a fall at the terminal speed at mid-height, with the drag
+    coefficient averaged over the full circle of angle of attack (a tumbling body)."""
+    count = len(next(iter(values.values()))) if values else 1
+    p = scenario.parameters()
+    g = lambda key: np.broadcast_to(np.asarray(values.get(key, p[key]), float), (count,))  # noqa: E731
+    nominal = build_case(scenario)
+    alphas = jnp.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
+    c_d = float(jnp.mean(nominal.body.aero.coefficients(alphas)[1]))
+    if "body.aero.CD0" in values:
+        c_d = c_d * g("body.aero.CD0") / max(p["body.aero.CD0"], 1e-12)
+    area = (
+        g("body.radius") ** 2 * np.pi
+        if "body.reference_area" in scenario.derived
+        else g("body.reference_area")
+    )
+    speed, gamma = g("initial.speed"), g("initial.flight_path_angle")
+    climb = np.maximum(speed * np.sin(gamma), 0.0) / G0
+    top = g("initial.altitude") + 0.5 * np.maximum(speed * np.sin(gamma), 0.0) ** 2 / G0
+    height = np.maximum(top - g("simulation.ground_altitude"), 1.0)
+    rho = np.asarray(nominal.environment.atmosphere.density(0.5 * height))
+    terminal = np.sqrt(2.0 * g("body.mass") * G0 / np.maximum(rho * area * c_d, 1e-12))
+    return climb + height / np.maximum(terminal, 1e-3)
+
+
+class ChunkSolver:
+    """Solves batches of samples of one scenario in compiled blocks of `lanes` fragments.
+
+    `solver(values)` takes {key path: (k,) SI values} for any k and returns {output column:
+    (k,)} (see `OUTPUTS`). The program is compiled on the first call (or loaded from JAX's
+    persistent cache) and reused for every later call."""
+
+    def __init__(self, scenario, names: tuple[str, ...], lanes: int = DEFAULT_LANES):
+        if lanes < 1:
+            raise ValueError(f"lanes = {lanes!r}: must be an integer >= 1")
+        self.scenario, self.names, self.lanes = scenario, tuple(names), int(lanes)
+        solver = fixed_solver(scenario)
+
+        def one(values):
+            impact = simulate_case(scenario, build_case(scenario, values), solver=solver).impact
+            return {column: field(impact) for column, (_, field) in OUTPUTS.items()}
+
+        self._block = jax.jit(jax.vmap(one))
+
+    def __call__(self, values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        count = len(next(iter(values.values()))) if values else 0
+        if not self.names:
+            raise ValueError("ChunkSolver needs at least one dispersed parameter")
+        blocks = []
+        for start in range(0, count, self.lanes):
+            stop = min(start + self.lanes, count)
+            padded = {
+                name: np.concatenate(
+                    [
+                        values[name][start:stop],
+                        np.repeat(values[name][start], self.lanes - stop + start),
+                    ]
+                )
+                for name in self.names
+            }
+            out = self._block({name: jnp.asarray(v) for name, v in padded.items()})
+            blocks.append({column: np.asarray(v)[: stop - start] for column, v in out.items()})
+        if not blocks:
+            return {column: np.zeros(0) for column in OUTPUTS}
+        return {column: np.concatenate([b[column] for b in blocks]) for column in OUTPUTS}
