@@ -2,7 +2,7 @@
 
 import diffrax
 
-from .solvers import Ros23
+from .solvers import Rodas5P, Ros23
 
 SOLVERS = {
     "tsit5": diffrax.Tsit5,
@@ -12,9 +12,11 @@ SOLVERS = {
     "kvaerno4": diffrax.Kvaerno4,
     "kvaerno5": diffrax.Kvaerno5,
     "ros23": Ros23,
+    "rodas5p": Rodas5P,
 }
 """Name -> solver class. Tsit5/Dopri5/Dopri8 are explicit; Kvaerno* are stiff (ESDIRK); ros23
-is the Rosenbrock 2(3) pair of MATLAB's ode23s (stiff, linearly implicit)."""
+is the Rosenbrock 2(3) pair of MATLAB's ode23s and rodas5p the Rosenbrock 5(4) method Rodas5P of
+Steinebach 2023 (both stiff, linearly implicit, Jacobian from JAX)."""
 
 
 def resolve_solver(solver) -> diffrax.AbstractSolver:
