@@ -64,8 +64,8 @@ def simulate(
     - `model`: equations of motion (default the exact planar model; also `FreefallModel`,
       `ThirdOrderModel`); its hooks `check_environment` and `extra_event` (see
       `AbstractModel`) refuse environments and add events such as branch points.
-    - `solver`: a name in `debrisjax.SOLVERS` ("tsit5", "dopri8", "kvaerno5", "ros23", ...), a
-      diffrax solver, or "auto" (tsit5 or kvaerno5 from the stiffness of the body at release,
+    - `solver`: a name in `debrisjax.SOLVERS` ("tsit5", "dopri8", "kvaerno5", "rodas5p", ...), a
+      diffrax solver, or "auto" (tsit5 or rodas5p from the stiffness of the body at release,
       `debrisjax._solver_choice`; concrete inputs only); adaptive PID step-size control with
       relative/absolute tolerances `rtol`, `atol`.
     - `max_time` [s]: the fall is abandoned (status "max_time") at this time.

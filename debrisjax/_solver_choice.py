@@ -14,7 +14,7 @@ from .dynamics import AbstractModel
 STIFFNESS_THRESHOLD = 10.0
 """Stiff when the fastest decay rate exceeds this many times the fastest oscillation rate."""
 
-EXPLICIT, STIFF = "tsit5", "kvaerno5"
+EXPLICIT, STIFF = "tsit5", "rodas5p"
 
 
 def stiffness_ratio(
@@ -44,7 +44,7 @@ def stiffness_ratio(
 
 
 def choose_solver(model, body, initial, env) -> str:
-    """ "kvaerno5" if `stiffness_ratio` > STIFFNESS_THRESHOLD, else "tsit5". Needs concrete
+    """ "rodas5p" if `stiffness_ratio` > STIFFNESS_THRESHOLD, else "tsit5". Needs concrete
     inputs (the choice decides what is compiled)."""
     if not is_concrete((body, initial)):
         raise ValueError(
