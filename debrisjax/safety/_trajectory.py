@@ -1,0 +1,95 @@
+"""The nominal launch trajectory: the vehicle's planar state against time, interpolated to the
+failure times.
+
+CSV format (`NominalTrajectory.from_csv`): a header row naming the columns, each optionally with
+its unit in brackets (no unit: SI), then one row per time, times strictly increasing:
+
+    time [s], x [km], altitude [km], speed [m/s], flight_path_angle [deg]
+    0, 0, 0, 0, 90
+    1, 0, 0.0105, 21.1, 90
+
+time: since lift-off; x: downrange distance from the launch point; altitude: above mean sea
+level; speed: magnitude of the vehicle's velocity relative to the ground; flight_path_angle:
+of that velocity above the horizontal (rad without a unit, or e.g. [deg]). Other columns are
+ignored; '#' lines are comments.
+"""
+
+import dataclasses
+import pathlib
+
+import numpy as np
+
+from ._csv import read_columns
+
+COLUMNS = {
+    "time": "time",
+    "x": "length",
+    "altitude": "length",
+    "speed": "speed",
+    "flight_path_angle": "angle",
+}
+"""CSV column -> dimension (its SI unit is used when the header gives none)."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class NominalTrajectory:
+    """The vehicle's state at increasing times, each field (n,) with n >= 2: `time` [s],
+    downrange `x` [m], `altitude` [m], ground-relative `speed` [m/s] and `flight_path_angle`
+    [rad] above the horizontal. `source` says where it came from (a file or 'gravity_turn')."""
+
+    time: np.ndarray
+    x: np.ndarray
+    altitude: np.ndarray
+    speed: np.ndarray
+    flight_path_angle: np.ndarray
+    source: str = ""
+
+    def __post_init__(self):
+        for name in COLUMNS:
+            values = np.asarray(getattr(self, name), dtype=float)
+            object.__setattr__(self, name, values)
+            if values.ndim != 1 or values.shape != np.shape(self.time) or values.size < 2:
+                raise ValueError(
+                    f"trajectory.{name} has shape {values.shape}: every column must be 1-D with "
+                    f"the shape of time {np.shape(self.time)} and at least 2 rows"
+                )
+            if not np.all(np.isfinite(values)):
+                raise ValueError(f"trajectory.{name}: every value must be finite")
+        if np.any(np.diff(self.time) <= 0.0):
+            row = int(np.flatnonzero(np.diff(self.time) <= 0.0)[0]) + 1
+            raise ValueError(
+                f"trajectory.time[{row}] = {float(self.time[row])!r} s: times must be strictly "
+                "increasing"
+            )
+        if np.any(self.speed < 0.0):
+            row = int(np.flatnonzero(self.speed < 0.0)[0])
+            raise ValueError(
+                f"trajectory.speed[{row}] = {float(self.speed[row])!r} m/s: must be >= 0"
+            )
+
+    @classmethod
+    def from_csv(cls, path, key: str = "launch.trajectory") -> "NominalTrajectory":
+        """Read the CSV format of the module docstring; `key` names the file in errors."""
+        from ..io import ConfigError
+
+        columns = read_columns(pathlib.Path(path), COLUMNS, key)
+        try:
+            return cls(**columns, source=str(path))
+        except ValueError as exc:
+            raise ConfigError(f"{key} = {str(path)!r}: {exc}", key=key) from None
+
+    def state_at(self, times) -> dict[str, np.ndarray]:
+        """{x, altitude, speed, flight_path_angle: (k,) SI} at `times` (k,) [s], linearly
+        interpolated between rows. Raises ValueError for a time outside the table."""
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        outside = (times < self.time[0]) | (times > self.time[-1])
+        if np.any(outside):
+            raise ValueError(
+                f"failure time {float(times[outside][0])!r} s is outside the nominal trajectory: "
+                f"must be in [{self.time[0]:g}, {self.time[-1]:g}] s"
+            )
+        return {
+            name: np.interp(times, self.time, getattr(self, name))
+            for name in COLUMNS
+            if name != "time"
+        }
