@@ -34,6 +34,10 @@ OUTPUTS = {
 DEFAULT_LANES = 64
 """Fragments per compiled vmapped solve."""
 
+DRAW_BLOCK = 256
+"""Samples per compiled draw: every draw runs in blocks of this width, so no sample count
+recompiles it and a sample's values do not depend on how many are drawn with it."""
+
 
 def sample_keys(seed: int, sample_ids) -> jax.Array:
     """The PRNG key of each sample: `fold_in(key(seed), sample_id)`, shape (k,)."""
@@ -48,14 +52,24 @@ def _draw(dispersion, keys):
 
 def draw_samples(dispersion, seed: int, sample_ids) -> dict[str, np.ndarray]:
     """Every dispersed parameter of the given samples: {key path: (k,) SI values}."""
-    if dispersion.empty() or len(sample_ids) == 0:
+    ids = np.asarray(sample_ids, dtype=np.int64).reshape(-1)
+    count = len(ids)
+    if dispersion.empty() or count == 0:
         return {name: np.zeros(0) for name in dispersion.names}
-    values = _draw(dispersion, sample_keys(seed, sample_ids))
-    return {name: np.asarray(values[name]) for name in dispersion.names}
+    padded = np.resize(ids, -(-count // DRAW_BLOCK) * DRAW_BLOCK)  # repeats ids to fill
+    blocks = [
+        _draw(dispersion, sample_keys(seed, padded[start : start + DRAW_BLOCK]))
+        for start in range(0, len(padded), DRAW_BLOCK)
+    ]
+    return {
+        name: np.concatenate([np.asarray(b[name]) for b in blocks])[:count]
+        for name in dispersion.names
+    }
 
 
 def expected_flight_time(scenario, values: dict[str, np.ndarray]) -> np.ndarray:
-    """A cheap estimate of each sample's fall time [s], shape (k,), to group similar samples.
+    """A cheap estimate of each sample's fall time [s], shape (k,), to group similar samples
+    (NaN for a non-physical draw).
 
     Climb V sin(gamma) / g, then a fall at the terminal speed at mid-height, with the drag
     coefficient averaged over the full circle of angle of attack (a tumbling body)."""
@@ -77,7 +91,8 @@ def expected_flight_time(scenario, values: dict[str, np.ndarray]) -> np.ndarray:
     top = g("initial.altitude") + 0.5 * np.maximum(speed * np.sin(gamma), 0.0) ** 2 / G0
     height = np.maximum(top - g("simulation.ground_altitude"), 1.0)
     rho = np.asarray(nominal.environment.atmosphere.density(0.5 * height))
-    terminal = np.sqrt(2.0 * g("body.mass") * G0 / np.maximum(rho * area * c_d, 1e-12))
+    with np.errstate(invalid="ignore"):  # a non-physical draw (mass < 0) gets NaN
+        terminal = np.sqrt(2.0 * g("body.mass") * G0 / np.maximum(rho * area * c_d, 1e-12))
     return climb + height / np.maximum(terminal, 1e-3)
 
 
@@ -116,8 +131,11 @@ class ChunkSolver:
                 )
                 for name in self.names
             }
-            out = self._block({name: jnp.asarray(v) for name, v in padded.items()})
-            blocks.append({column: np.asarray(v)[: stop - start] for column, v in out.items()})
+            # dispatched asynchronously: the next block is prepared while this one runs
+            blocks.append((stop - start, self._block(jax.device_put(padded))))
         if not blocks:
             return {column: np.zeros(0) for column in OUTPUTS}
-        return {column: np.concatenate([b[column] for b in blocks]) for column in OUTPUTS}
+        return {
+            column: np.concatenate([np.asarray(out[column])[:size] for size, out in blocks])
+            for column in OUTPUTS
+        }

@@ -1,0 +1,235 @@
+"""The results of a Monte Carlo run on disk: the `samples` table as Parquet chunk files, and a
+manifest that makes the run resumable and checkable.
+
+    OUT/manifest.json             identity of the run and its completed chunks (see below)
+    OUT/samples/chunk-000000.parquet, ...   one file per chunk, rows in sample_id order
+
+`pyarrow.parquet.read_table("OUT/samples")` reads the table; `read_samples(OUT)` reads it
+after checking every chunk against its hash. The manifest holds the run's identity: the
+config hash (sha256 of the canonical JSON of `scenario.resolved`), the resolved config itself,
+the keys the config derived from others (e.g. a default inertia, re-derived per sample), the
+seed, the sample count, the chunk size, the lanes and the versions of debrisjax, jax, jaxlib,
+diffrax, equinox, numpy and pyarrow; and, per completed chunk, its file, row count and the
+file's sha256. Every file is written to a temporary name and moved into place with
+`os.replace`, the manifest after its chunk, so a kill at any point leaves a consistent state.
+"""
+
+import hashlib
+import importlib.metadata
+import io
+import json
+import pathlib
+
+import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from ..io import ConfigError
+from ..io._writers import atomic_write
+
+MANIFEST = "manifest.json"
+TABLE = "samples"
+"""Folder of the chunk files: the table named `samples`."""
+FORMAT = 1
+"""Version of the folder layout and manifest."""
+_PACKAGES = ("debrisjax", "jax", "jaxlib", "diffrax", "equinox", "numpy", "pyarrow")
+
+
+class CorruptChunkError(ValueError):
+    """A chunk file is missing or does not match the sha256 of the manifest."""
+
+
+def canonical_json(value) -> bytes:
+    """`value` as JSON with sorted keys and no spaces: equal configs give equal bytes."""
+    return json.dumps(value, sort_keys=True, separators=(",", ":")).encode()
+
+
+def config_hash(resolved: dict) -> str:
+    """The sha256 (hex) of the canonical JSON of a resolved config."""
+    return hashlib.sha256(canonical_json(resolved)).hexdigest()
+
+
+def versions() -> dict[str, str]:
+    """Installed versions of the packages that produce or store the results."""
+    out = {}
+    for name in _PACKAGES:
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            out[name] = "unknown"
+    return out
+
+
+def run_identity(scenario, seed: int, samples: int, chunk: int, lanes: int) -> dict:
+    """What a resumed run must share with the stored one for equal results (the lanes of a
+    compiled block too: XLA code for another width may round differently)."""
+    return {
+        "config_hash": config_hash(scenario.resolved),
+        "config": scenario.resolved,
+        "derived": sorted(scenario.derived),
+        "seed": int(seed),
+        "samples": int(samples),
+        "chunk": int(chunk),
+        "lanes": int(lanes),
+        "versions": versions(),
+    }
+
+
+class SampleStore:
+    """The chunk files and manifest of one run folder `out`.
+
+    Opening a folder that holds no manifest starts a new run. One that holds a manifest is
+    refused unless `resume`; on resume the stored identity must equal `identity` (else a
+    `ConfigError` lists every difference), and completed chunks whose file is missing or does
+    not match its hash are dropped, to be recomputed (listed in `self.dropped`). Chunk files
+    the manifest does not list are removed, so the folder always holds exactly the table.
+    """
+
+    def __init__(self, out, identity: dict, *, resume: bool):
+        self.out = pathlib.Path(out)
+        self.folder = self.out / TABLE
+        self.identity = identity
+        self.chunks: dict[int, dict] = {}
+        self.dropped: list[tuple[int, str]] = []
+        """(chunk index, reason) of each stored chunk that failed its check."""
+        path = self.out / MANIFEST
+        if path.exists():
+            if not resume:
+                raise ConfigError(
+                    f"{self.out} already holds a Monte Carlo run ({MANIFEST}): pass --resume "
+                    "(resume=True) to complete it, or choose another output folder"
+                )
+            stored = read_manifest(self.out)
+            differences = identity_differences(stored["identity"], identity)
+            if differences:
+                raise ConfigError(
+                    f"cannot resume the run in {self.out}: it was made with different "
+                    f"settings: {'; '.join(differences)} (use the same config and options, "
+                    "or another output folder)"
+                )
+            for entry in stored["chunks"]:
+                problem = _check_file(self.folder / entry["file"], entry["sha256"])
+                if problem:
+                    self.dropped.append((entry["index"], problem))
+                else:
+                    self.chunks[entry["index"]] = entry
+        self.folder.mkdir(parents=True, exist_ok=True)
+        listed = {entry["file"] for entry in self.chunks.values()}
+        for stale in [*self.folder.glob(".*.tmp"), *self.out.glob(".*.tmp")]:
+            stale.unlink()  # left by a kill during a write
+        for orphan in self.folder.glob("chunk-*.parquet"):
+            if orphan.name not in listed:  # written, but killed before the manifest was
+                orphan.unlink()
+        self._write_manifest()
+
+    def pending(self, count: int) -> list[int]:
+        """Indices in [0, count) of the chunks not yet completed, in order."""
+        return [index for index in range(count) if index not in self.chunks]
+
+    def write(self, index: int, table: pa.Table) -> None:
+        """Store chunk `index` (atomically), then record it in the manifest."""
+        sink = io.BytesIO()
+        pq.write_table(table, sink)
+        data = sink.getvalue()
+        name = f"chunk-{index:06d}.parquet"
+        atomic_write(self.folder / name, data)
+        self.chunks[index] = {
+            "index": index,
+            "file": name,
+            "rows": table.num_rows,
+            "sha256": hashlib.sha256(data).hexdigest(),
+        }
+        self._write_manifest()
+
+    def _write_manifest(self) -> None:
+        manifest = {
+            "format": FORMAT,
+            "identity": self.identity,
+            "chunks": [self.chunks[index] for index in sorted(self.chunks)],
+        }
+        atomic_write(self.out / MANIFEST, json.dumps(manifest, indent=1).encode())
+
+
+def read_manifest(out) -> dict:
+    """The manifest of run folder `out`; `ConfigError` if it is missing or unreadable."""
+    path = pathlib.Path(out) / MANIFEST
+    try:
+        manifest = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"{path}: no Monte Carlo run here (manifest not found)") from None
+    except (OSError, ValueError) as exc:
+        raise ConfigError(
+            f"{path}: unreadable manifest ({exc}); remove the folder or choose another"
+        ) from None
+    if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
+        raise ConfigError(f"{path}: not a manifest of format {FORMAT}")
+    return manifest
+
+
+def read_samples(out, columns: list[str] | None = None) -> pa.Table:
+    """The completed rows of the `samples` table of run folder `out`, in sample_id order,
+    after checking each chunk file against its sha256 (`CorruptChunkError` if one fails:
+    resume the run to recompute it). `columns`: a subset to read (default all)."""
+    out = pathlib.Path(out)
+    tables = []
+    for entry in read_manifest(out)["chunks"]:
+        path = out / TABLE / entry["file"]
+        data = _read_bytes(path)
+        if data is None or hashlib.sha256(data).hexdigest() != entry["sha256"]:
+            raise CorruptChunkError(
+                f"{path}: {'missing' if data is None else 'does not match its sha256'} in "
+                f"{out / MANIFEST}; resume the run to recompute chunk {entry['index']}"
+            )
+        tables.append(pq.read_table(pa.BufferReader(data), columns=columns))
+    if not tables:
+        return pa.table({})
+    return pa.concat_tables(tables)
+
+
+def samples_table(columns: dict[str, np.ndarray], units: dict[str, str]) -> pa.Table:
+    """An Arrow table of `columns` ({name: (k,)}), each field's SI unit in its metadata."""
+    arrays = [pa.array(values) for values in columns.values()]
+    fields = [
+        pa.field(name, array.type, metadata={"unit": units.get(name, "")})
+        for name, array in zip(columns, arrays, strict=True)
+    ]
+    return pa.Table.from_arrays(arrays, schema=pa.schema(fields))
+
+
+def identity_differences(stored: dict, current: dict) -> list[str]:
+    """Each difference between two run identities, as "key: stored X, now Y"."""
+    flat_stored, flat_current = dict(_flatten(stored)), dict(_flatten(current))
+    flat_stored.pop("config_hash", None)
+    flat_current.pop("config_hash", None)
+    out = []
+    for key in [*flat_current, *(key for key in flat_stored if key not in flat_current)]:
+        old, new = flat_stored.get(key, "(absent)"), flat_current.get(key, "(absent)")
+        if old != new:
+            out.append(f"{key}: stored {old!r}, now {new!r}")
+    return out
+
+
+def _flatten(table: dict, prefix: str = ""):
+    for key, value in table.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict):
+            yield from _flatten(value, f"{path}.")
+        else:
+            yield path, value
+
+
+def _check_file(path: pathlib.Path, sha256: str) -> str:
+    """ "" if the file exists with the given hash, else what is wrong."""
+    data = _read_bytes(path)
+    if data is None:
+        return f"{path.name} is missing"
+    if hashlib.sha256(data).hexdigest() != sha256:
+        return f"{path.name} does not match its sha256 (corrupted or truncated)"
+    return ""
+
+
+def _read_bytes(path: pathlib.Path) -> bytes | None:
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        return None
