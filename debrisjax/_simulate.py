@@ -235,13 +235,21 @@ def _flight(body, initial, env, model, times, y0, ends: _SolveEnds):
 
 
 def _trajectory(times, samples, t_final, y_final, initial, observe):
-    """Append the impact point to the merged samples, derive the observables."""
-    samples = jax.tree_util.tree_map(lambda s, f: jnp.concatenate([s, f[None]]), samples, y_final)
-    t = jnp.concatenate([times, t_final[None]])
+    """Append the impact point to the merged samples, derive the observables.
+
+    Samples after impact (diffrax fills them with inf) are replaced by the impact state before
+    the observables are computed, so that no inf or NaN enters them: masking afterwards would
+    still turn reverse-mode cotangents into 0 * inf = NaN."""
     valid = jnp.concatenate([times < t_final, jnp.ones(1, bool)])
-    obs = jax.vmap(observe)(t, samples)
-    final = jax.tree_util.tree_map(lambda column: column[-1], obs)
-    obs = {k: jnp.where(valid, v, final[k]) for k, v in obs.items()}
+
+    def with_impact(column, final):
+        column = jnp.concatenate([column, final[None]])
+        keep = jnp.reshape(valid, valid.shape + (1,) * (column.ndim - 1))
+        return jnp.where(keep, column, final)
+
+    samples = jax.tree_util.tree_map(with_impact, samples, y_final)
+    t = jnp.concatenate([times, t_final[None]])
+    obs = jax.vmap(observe)(jnp.where(valid, t, t_final), samples)
     gamma = unwrap_series(obs["gamma"], initial.flight_path_angle)
     alpha = obs["theta"] - gamma
     return Trajectory(
