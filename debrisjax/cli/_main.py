@@ -161,7 +161,10 @@ def _simulate(args) -> int:
     if scenarios[0].batch_index is not None:
         return _simulate_batch(scenarios, args)
     scenario = scenarios[0]
-    flight = scenario.simulate()
+    from debrisjax._export_cache import cached_solves
+
+    with cached_solves():  # the traced solve from disk on warm starts (jax.export)
+        flight = scenario.simulate()
     summary = summary_dict(flight, scenario)
     paths = [
         write_summary_json(args.out / "summary.json", flight, scenario),
@@ -197,11 +200,16 @@ def _simulate(args) -> int:
 
 def _plots(scenario, flight, out_dir) -> list:
     """`plot_flight` with the exact time derivatives of alpha (orders 1-3) and gamma."""
+    from debrisjax import _export_cache
     from debrisjax._derivatives import trajectory_derivatives
     from debrisjax.plotting import plot_flight
 
-    derivatives = trajectory_derivatives(
-        scenario.dynamics(), scenario.body, scenario.environment(), flight.trajectory
+    derivatives = _export_cache.call(
+        trajectory_derivatives,
+        scenario.dynamics(),
+        scenario.body,
+        scenario.environment(),
+        flight.trajectory,
     )
     return plot_flight(flight.trajectory, out_dir, derivatives)
 
