@@ -145,7 +145,9 @@ def test_dask_workers_give_identical_results(config, reference, tmp_path):
 
 def _kill_and_resume(config, out: pathlib.Path, reference_columns, cycles: int, seed: int):
     """Run the CLI in a subprocess, SIGKILL it at a random moment after it stored a new chunk,
-    `cycles` times, then resume to the end; returns the number of kills."""
+    `cycles` times, then resume to the end; returns the number of kills. The CLI asks XLA for
+    one host device per core (`use_every_core`), so on a multi-core machine this also checks
+    that blocks spread over several devices equal the single-device reference bit for bit."""
     env = {
         **os.environ,
         "PYTHONPATH": str(pathlib.Path(debrisjax.__file__).parents[1]),

@@ -55,8 +55,11 @@ def register(commands) -> None:
 
 
 def _run(args) -> int:
+    from debrisjax.montecarlo import run_footprint, use_every_core
+
+    if args.workers is None and args.scheduler is None:
+        use_every_core()  # before JAX's first computation; Dask workers use one core each
     from debrisjax.io import load_scenario
-    from debrisjax.montecarlo import run_footprint
 
     scenario = load_scenario(args.config)
     summary = run_footprint(

@@ -10,6 +10,7 @@ from ._engine import ChunkSolver as ChunkSolver
 from ._engine import draw_samples as draw_samples
 from ._engine import expected_flight_time as expected_flight_time
 from ._engine import sample_keys as sample_keys
+from ._engine import use_every_core as use_every_core
 from ._failures import failure_causes as failure_causes
 from ._run import run_footprint as run_footprint
 from ._store import CorruptChunkError as CorruptChunkError

@@ -6,6 +6,8 @@ sample, whose results are dropped), so one compiled program serves every chunk a
 sample's result does not depend on the chunk size, the run split or the worker count.
 """
 
+import os
+
 import equinox as eqx
 import jax
 import jax.numpy as jnp
@@ -31,7 +33,7 @@ OUTPUTS = {
 }
 """Output column -> (SI unit, field of `debrisjax.Impact`)."""
 
-DEFAULT_LANES = 64
+DEFAULT_LANES = 256
 """Fragments per compiled vmapped solve."""
 
 DRAW_BLOCK = 256
@@ -101,12 +103,16 @@ class ChunkSolver:
 
     `solver(values)` takes {key path: (k,) SI values} for any k and returns {output column:
     (k,)} (see `OUTPUTS`). The program is compiled on the first call (or loaded from JAX's
-    persistent cache) and reused for every later call."""
+    persistent cache) and reused for every later call. Blocks are dealt round-robin to the
+    host `devices` (default: every local device; see `use_every_core`) and run concurrently;
+    every block is the same program of width `lanes`, so the results do not depend on the
+    number of devices."""
 
-    def __init__(self, scenario, names: tuple[str, ...], lanes: int = DEFAULT_LANES):
+    def __init__(self, scenario, names: tuple[str, ...], lanes: int = DEFAULT_LANES, devices=None):
         if lanes < 1:
             raise ValueError(f"lanes = {lanes!r}: must be an integer >= 1")
         self.scenario, self.names, self.lanes = scenario, tuple(names), int(lanes)
+        self.devices = tuple(jax.local_devices() if devices is None else devices)
         solver = fixed_solver(scenario)
 
         def one(values):
@@ -120,7 +126,7 @@ class ChunkSolver:
         if not self.names:
             raise ValueError("ChunkSolver needs at least one dispersed parameter")
         blocks = []
-        for start in range(0, count, self.lanes):
+        for number, start in enumerate(range(0, count, self.lanes)):
             stop = min(start + self.lanes, count)
             padded = {
                 name: np.concatenate(
@@ -131,11 +137,22 @@ class ChunkSolver:
                 )
                 for name in self.names
             }
-            # dispatched asynchronously: the next block is prepared while this one runs
-            blocks.append((stop - start, self._block(jax.device_put(padded))))
+            device = self.devices[number % len(self.devices)]
+            # dispatched asynchronously: the devices run concurrently while the next is prepared
+            blocks.append((stop - start, self._block(jax.device_put(padded, device))))
         if not blocks:
             return {column: np.zeros(0) for column in OUTPUTS}
         return {
             column: np.concatenate([np.asarray(out[column])[:size] for size, out in blocks])
             for column in OUTPUTS
         }
+
+
+def use_every_core() -> None:
+    """Ask XLA for one host device per CPU core, so that `ChunkSolver` runs blocks on every
+    core. Effective only before JAX's first computation (later it changes nothing) and only
+    if XLA_FLAGS does not already set a device count."""
+    flags = os.environ.get("XLA_FLAGS", "")
+    if "xla_force_host_platform_device_count" not in flags:
+        count = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+        os.environ["XLA_FLAGS"] = f"{flags} --xla_force_host_platform_device_count={count}".strip()
