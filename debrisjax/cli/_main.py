@@ -135,22 +135,14 @@ def main(argv: list[str] | None = None) -> int:
 
 def _validate(args) -> int:
     from debrisjax.io import load_scenarios
+    from debrisjax.io._schema import flatten
 
     for scenario in load_scenarios(args.config):
         print(f"OK: {scenario.name}")
-        for key, value in _flatten(scenario.resolved):
+        for key, value in flatten(scenario.resolved):
             unit = scenario.units.get(key, "")
             print(f"  {key} = {value!r}{f' {unit}' if unit else ''}")
     return 0
-
-
-def _flatten(table: dict, prefix: str = ""):
-    for key, value in table.items():
-        path = f"{prefix}{key}"
-        if isinstance(value, dict):
-            yield from _flatten(value, f"{path}.")
-        else:
-            yield path, value
 
 
 def _simulate(args) -> int:

@@ -19,6 +19,16 @@ def join(path: str, key: str) -> str:
     return f"{path}.{key}" if path else key
 
 
+def flatten(table: dict, prefix: str = ""):
+    """(key path, value) of every non-table value of a nested table, e.g. ('body.mass', 100.0)."""
+    for key, value in table.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict):
+            yield from flatten(value, f"{path}.")
+        else:
+            yield path, value
+
+
 def suggestion(key: str, known) -> str:
     """' (did you mean 'X'?)' for the closest known key, case-insensitively, or ''."""
     lower = {name.lower(): name for name in known}

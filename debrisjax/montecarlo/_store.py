@@ -25,6 +25,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ..io import ConfigError
+from ..io._schema import flatten
 from ..io._writers import atomic_write
 
 MANIFEST = "manifest.json"
@@ -198,7 +199,7 @@ def samples_table(columns: dict[str, np.ndarray], units: dict[str, str]) -> pa.T
 
 def identity_differences(stored: dict, current: dict) -> list[str]:
     """Each difference between two run identities, as "key: stored X, now Y"."""
-    flat_stored, flat_current = dict(_flatten(stored)), dict(_flatten(current))
+    flat_stored, flat_current = dict(flatten(stored)), dict(flatten(current))
     flat_stored.pop("config_hash", None)
     flat_current.pop("config_hash", None)
     out = []
@@ -207,15 +208,6 @@ def identity_differences(stored: dict, current: dict) -> list[str]:
         if old != new:
             out.append(f"{key}: stored {old!r}, now {new!r}")
     return out
-
-
-def _flatten(table: dict, prefix: str = ""):
-    for key, value in table.items():
-        path = f"{prefix}{key}"
-        if isinstance(value, dict):
-            yield from _flatten(value, f"{path}.")
-        else:
-            yield path, value
 
 
 def _check_file(path: pathlib.Path, sha256: str) -> str:
