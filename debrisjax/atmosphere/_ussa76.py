@@ -65,11 +65,15 @@ def _natural_spline(x: np.ndarray, y: np.ndarray) -> np.ndarray:
 
 
 def _spline(x: np.ndarray, coefficients: np.ndarray, z: Array) -> Array:
-    """Evaluate a spline from `_natural_spline` at `z` (cubic extrapolation outside)."""
-    x, coefficients = jnp.asarray(x), jnp.asarray(coefficients)
-    i = jnp.clip(jnp.searchsorted(x, z, side="right") - 1, 0, x.shape[0] - 2)
-    t = z - x[i]
-    c = coefficients[i]
+    """Evaluate a spline from `_natural_spline` on the evenly spaced knots `x` at `z` (cubic
+    extrapolation outside). The interval index is arithmetic, not a search: no loop in the
+    compiled step."""
+    spacing = (x[-1] - x[0]) / (x.shape[0] - 1)
+    if not np.allclose(np.diff(x), spacing, rtol=1e-12, atol=0.0):
+        raise ValueError("_spline needs evenly spaced knots")
+    i = jnp.clip(jnp.floor((z - x[0]) / spacing).astype(int), 0, x.shape[0] - 2)
+    t = z - (x[0] + i * spacing)
+    c = jnp.asarray(coefficients)[i]
     return c[..., 0] + t * (c[..., 1] + t * (c[..., 2] + t * c[..., 3]))
 
 
@@ -96,7 +100,8 @@ def _clamp(z: Array, low: float, high: float) -> Array:
 def _lower(z: Array) -> tuple[Array, Array, Array]:
     """Molecular-scale temperature T_M [K], pressure [Pa], M/M0 [-] for 0 <= z <= 86 km."""
     h = R0 * z / (R0 + z)  # geopotential height [m']
-    i = jnp.clip(jnp.searchsorted(jnp.asarray(_H_BASE), h, side="right") - 1, 0, 6)
+    # Layer index by comparison with the six inner bases (no search loop in the compiled step).
+    i = jnp.sum(h[..., None] >= jnp.asarray(_H_BASE[1:7]), axis=-1)
     h_b, t_b = jnp.asarray(_H_BASE)[i], jnp.asarray(_T_BASE)[i]
     p_b, lapse = jnp.asarray(_P_BASE)[i], jnp.asarray(_LAPSE)[i]
     t_m = t_b + lapse * (h - h_b)
