@@ -295,7 +295,10 @@ def _solve_segments(
     restarts)` (see `AbstractModel.extra_event`; `None`: no extra event, two segments).
     Each segment stops at the ground, at the apogee while climbing, or at a down-crossing of 0
     of the extra function; the first `restarts` extra events continue from `model.restart`,
-    the next ends the fall with `status`."""
+    the next ends the fall with `status`. A body released descending skips the first
+    segment, so that under `jax.vmap` every body's descent runs in the same loop: otherwise
+    the descending bodies fall during the climbers' ascent and the climbers' descent runs
+    after it, nearly doubling the loop's iterations for a mixed batch (measured 1.5-1.8x)."""
     if extra is None:
         extra_fn, extra_status, restarts = None, Status.SOLVER_FAILURE, 0
     else:
@@ -344,9 +347,9 @@ def _solve_segments(
     broken_at_start = jnp.zeros((), bool) if extra_fn is None else extra_fn(0.0, y0) < -0.5
     climbing0 = model.vertical_speed(0.0, y0, body, env) > 0
 
-    def segment(carry, _):
+    def segment(carry, index):
         t0, y_start, ended, climbing, used, status, t_apo, y_apo, reached = carry
-        active = ~ended
+        active = ~ended & (climbing | (index > 0))
         # An idle segment still spans _IDLE_SPAN: a zero-length solve would keep its output
         # times pending, and under vmap its masked save loop would run over every output time
         # at every step of the other elements (measured 50-800x slower). Its result is discarded.
@@ -406,7 +409,7 @@ def _solve_segments(
         y0,
         jnp.zeros((), bool),
     )
-    carry, (t_starts, saved, steps) = jax.lax.scan(segment, start, None, length=n_segments)
+    carry, (t_starts, saved, steps) = jax.lax.scan(segment, start, jnp.arange(n_segments))
     t_final, y_final, ended, _, _, status, t_apogee, y_apogee, reached_apogee = carry
     # All segments used without an end: the last extra event was a restart.
     status = jnp.where(ended, status, extra_status)
