@@ -18,9 +18,10 @@ Julia. With J = df/dy(t0, y0), T = df/dt(t0, y0) (both by JAX autodiff), M = I -
 and d_6 = d_7 = d_8 = 0 (stiffly accurate: y1 is the last stage). The df/dt term is kept, so
 non-autonomous ODEs keep the full order; for autonomous ones (the debris equations) T = 0.
 
-One LU factorisation of W per step, eight solves, seven evaluations of f plus one batch of
-forward-mode derivatives at (t0, y0) that yields f(t0, y0), df/dt and df/dy together (so no
-first-same-as-last state is kept: a step after a jump needs nothing special).
+One LU factorisation of W per step (`_small_lu`: unrolled, partial pivoting), eight solves,
+seven evaluations of f plus one batch of forward-mode derivatives at (t0, y0) that yields
+f(t0, y0) and df/dy together (so no first-same-as-last state is kept: a step after a jump
+needs nothing special), and df/dt by one more JVP.
 
 Dense output: Rodas5P's own "stiff-aware" fourth-order interpolant (degree 4 in theta; Julia's
 `h21..h48` = H),
@@ -37,10 +38,11 @@ from typing import ClassVar
 import diffrax
 import jax
 import jax.numpy as jnp
-import jax.scipy.linalg as jsl
 import jax.tree_util as jtu
 import numpy as np
 from jax.flatten_util import ravel_pytree
+
+from ._small_lu import lu_factor, lu_solve
 
 _GAMMA = 0.21193756319429014
 
@@ -195,17 +197,17 @@ class Rodas5P(diffrax.AbstractAdaptiveSolver):
         def f(t, flat_y):
             return ravel_pytree(terms.vf(t, unravel(flat_y), args))[0]
 
-        # f, df/dt and df/dy in one batch of forward-mode derivatives at (t0, y0), tangents
-        # (1, 0) and (0, e_j); the primal f(t0, y0) is not batched, so it is computed once.
+        # f and df/dy in one batch of forward-mode derivatives at (t0, y0), tangents e_j (the
+        # primal f(t0, y0) is not batched, so it is computed once); df/dt by its own JVP, so
+        # for an autonomous f (the debris equations) it is a symbolic zero and costs nothing.
         identity = jnp.eye(flat_y0.size, dtype=flat_y0.dtype)
-        t_tangents = jnp.zeros(flat_y0.size + 1, jnp.result_type(t0)).at[0].set(1)
-        y_tangents = jnp.concatenate([jnp.zeros_like(identity[:1]), identity])
-        f0, derivatives = jax.vmap(
-            lambda dt, dy: jax.jvp(f, (t0, flat_y0), (dt, dy)), out_axes=(None, 0)
-        )(t_tangents, y_tangents)
-        time_derivative, jacobian = derivatives[0], derivatives[1:].T
+        f0, columns = jax.vmap(
+            lambda dy: jax.jvp(lambda y: f(t0, y), (flat_y0,), (dy,)), out_axes=(None, 0)
+        )(identity)
+        jacobian = columns.T
+        _, time_derivative = jax.jvp(lambda t: f(t, flat_y0), (t0,), (jnp.ones_like(t0),))
         hg = h * _GAMMA
-        factors = jsl.lu_factor(identity - hg * jacobian)
+        factors = lu_factor(identity - hg * jacobian)
 
         def stage(f_value, i, ks):
             rhs = f_value
@@ -213,7 +215,7 @@ class Rodas5P(diffrax.AbstractAdaptiveSolver):
                 rhs = rhs + (h * _D[i]) * time_derivative
             for c, k in zip(_C[i], ks, strict=True):
                 rhs = rhs + (c / h) * k
-            return hg * jsl.lu_solve(factors, rhs)
+            return hg * lu_solve(factors, rhs)
 
         ks = [stage(f0, 0, [])]
         for i in range(1, 6):  # stages 2..6

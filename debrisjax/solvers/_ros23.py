@@ -13,9 +13,9 @@ section 3.1. With d = 1/(2 + sqrt 2), e32 = 6 + sqrt 2, J = df/dy(t0, y0), T = d
     k3 = W^-1 (F2 - e32 (k2 - F1) - 2 (k1 - F0) + h d T)
     error = h (k1 - 2 k2 + k3) / 6                   (difference with the third-order result)
 
-One LU factorisation of W per step, three solves, three evaluations of f (F2 is reused as the
-next step's F0, FSAL). Dense output: the cubic Hermite interpolant through (y0, h F0) and
-(y1, h F2).
+One LU factorisation of W per step (`_small_lu`: unrolled, partial pivoting), three solves,
+three evaluations of f (F2 is reused as the next step's F0, FSAL). Dense output: the cubic
+Hermite interpolant through (y0, h F0) and (y1, h F2).
 """
 
 import math
@@ -25,8 +25,9 @@ from typing import ClassVar
 import diffrax
 import jax
 import jax.numpy as jnp
-import jax.scipy.linalg as jsl
 from jax.flatten_util import ravel_pytree
+
+from ._small_lu import lu_factor, lu_solve
 
 _D = 1.0 / (2.0 + math.sqrt(2.0))
 _E32 = 6.0 + math.sqrt(2.0)
@@ -59,8 +60,8 @@ class Ros23(diffrax.AbstractAdaptiveSolver):
         jacobian = jax.jacfwd(f, argnums=1)(t0, flat_y0)
         _, time_derivative = jax.jvp(lambda t: f(t, flat_y0), (t0,), (jnp.ones_like(t0),))
         identity = jnp.eye(flat_y0.size, dtype=flat_y0.dtype)
-        factors = jsl.lu_factor(identity - (h * _D) * jacobian)
-        solve = lambda rhs: jsl.lu_solve(factors, rhs)  # noqa: E731
+        factors = lu_factor(identity - (h * _D) * jacobian)
+        solve = lambda rhs: lu_solve(factors, rhs)  # noqa: E731
 
         k1 = solve(f0 + h * _D * time_derivative)
         f1 = f(t0 + 0.5 * h, flat_y0 + 0.5 * h * k1)
