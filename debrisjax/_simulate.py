@@ -123,7 +123,7 @@ def _output_times(saveat, max_time):
     if np.ndim(saveat) == 0:
         check_range("simulation.output_step", saveat, low=0.0, unit="s")
         count = int(np.floor(float(max_time) / float(saveat) + 1e-9)) + 1
-        return jnp.arange(count) * float(saveat)
+        return jnp.asarray(np.arange(count) * float(saveat))  # NumPy: no eager JAX op
     times = jnp.asarray(saveat, float)
     if is_concrete(times) and (np.any(np.diff(np.asarray(times)) < 0) or np.any(times < 0)):
         raise ValueError("saveat times must be non-negative and non-decreasing")

@@ -62,7 +62,8 @@ class FullCircleAero(AbstractAero):
         """
         check_range("body.aero.cp_cm_distance", cp_cm_distance, unit="m")
         check_range("body.aero.length", length, low=0.0, unit="m")
-        CM_alpha = -_as_float(CL_alpha) * _as_float(cp_cm_distance) / _as_float(length)
+        # Plain arithmetic: Python floats stay Python floats (no eager JAX op to dispatch).
+        CM_alpha = -CL_alpha * cp_cm_distance / length
         return cls(CD0=CD0, CL_alpha=CL_alpha, CW=CW, CM_alpha=CM_alpha, CMq=CMq)
 
     def coefficients(

@@ -44,10 +44,10 @@ def parse_values(values: str | None, span: str | None) -> list:
     start, stop, count = _number_or_text(parts[0]), _number_or_text(parts[1]), int(parts[2])
     if isinstance(start, float) and isinstance(stop, float):
         return [start + (stop - start) * i / (count - 1) for i in range(count)]
-    from debrisjax.io._units import _PARSE_ERRORS, UREG
+    from debrisjax.io._units import _PARSE_ERRORS, registry
 
     try:
-        first, last = UREG.Quantity(str(start)), UREG.Quantity(str(stop))
+        first, last = registry().Quantity(str(start)), registry().Quantity(str(stop))
         last = last.to(first.units)
     except _PARSE_ERRORS as exc:
         raise ConfigError(f"--range {span!r}: A and B must be quantities of one kind") from exc

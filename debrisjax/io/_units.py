@@ -5,7 +5,10 @@ converted to SI; its units must match the expected dimension exactly in SI base 
 radians are told apart from pure numbers ("8 deg/s" is a rate, "1 Hz" is not).
 """
 
+import functools
 import math
+import os
+import pathlib
 import tokenize
 from typing import NamedTuple
 
@@ -13,8 +16,24 @@ import pint
 
 from ._errors import ConfigError
 
-UREG = pint.UnitRegistry()
-"""The package's unit registry (pint's bundled definitions; nothing is downloaded)."""
+
+@functools.cache
+def registry() -> pint.UnitRegistry:
+    """The package's unit registry (pint's bundled definitions; nothing is downloaded), made on
+    first use. Where a cache folder is set (DEBRISJAX_CACHE_DIR, else JAX's persistent
+    compilation cache folder, as the CLI sets it), pint keeps its parsed definitions in
+    `pint/` there: building the registry then takes 0.01 s instead of 0.15 s. pint writes
+    its cache files in place, so a process may meet another's half-written file: any failure
+    of the cached registry falls back to building it afresh."""
+    import jax
+
+    folder = os.environ.get("DEBRISJAX_CACHE_DIR") or jax.config.jax_compilation_cache_dir
+    if folder:
+        try:
+            return pint.UnitRegistry(cache_folder=pathlib.Path(folder) / "pint")
+        except Exception:  # noqa: BLE001  (a cache must never stop a run)
+            pass
+    return pint.UnitRegistry()
 
 
 class Dimension(NamedTuple):
@@ -73,7 +92,7 @@ def parse_quantity(value, dimension: str, key: str) -> float:
         magnitude = float(value)
     elif isinstance(value, str):
         try:
-            base = UREG.Quantity(value.strip()).to_base_units()
+            base = registry().Quantity(value.strip()).to_base_units()
             units = {name: power for name, power in base.unit_items()}
             magnitude = float(base.magnitude)
         except _PARSE_ERRORS:

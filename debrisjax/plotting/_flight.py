@@ -21,9 +21,25 @@ _PANELS = [
 """Time-history panels: (columns and legends, in degrees?, axis label)."""
 
 
+def _margins(figure: Figure, left, right, bottom, top, wspace=0.0, hspace=0.0) -> None:
+    """Fixed subplot margins and gaps [inches]. The default `simulate` figures are laid out
+    by hand: matplotlib's constrained layout doubled their drawing time (0.35 vs 0.19 s for
+    the time histories), a third of a warm `debrisjax simulate`'s budget."""
+    width, height = figure.get_size_inches()
+    figure.subplots_adjust(
+        left=left / width,
+        right=1 - right / width,
+        bottom=bottom / height,
+        top=1 - top / height,
+        wspace=wspace,
+        hspace=hspace,
+    )
+
+
 def _trajectory_figure(c: dict) -> Figure:
     """Altitude z [km] against downrange x [km], release and impact marked."""
-    figure = Figure(figsize=(7, 5), layout="constrained")
+    figure = Figure(figsize=(7, 5))
+    _margins(figure, left=0.75, right=0.2, bottom=0.6, top=0.4)
     ax = figure.add_subplot()
     x, z = c["x"] / 1e3, c["z"] / 1e3
     ax.plot(x, z, color="C0", label="trajectory")
@@ -49,7 +65,8 @@ def _time_histories_figure(c: dict) -> Figure:
     """A grid of the panels of `_PANELS` whose columns are in `c`, against time t [s]."""
     panels = [p for p in _PANELS if all(name in c for name, _ in p[0])]
     rows = (len(panels) + 1) // 2
-    figure = Figure(figsize=(12, 2.3 * rows + 1), layout="constrained")
+    figure = Figure(figsize=(12, 2.3 * rows + 1))
+    _margins(figure, left=0.9, right=0.25, bottom=0.6, top=0.6, wspace=0.22, hspace=0.12)
     axes = figure.subplots(rows, 2, sharex=True, squeeze=False).T.ravel()
     t = c["t"]
     for ax, (lines, degrees, label) in zip(axes, panels, strict=False):

@@ -4,7 +4,7 @@ density [1/m^2], which `debrisjax.io.parse_quantity` does not cover."""
 import math
 
 from ..io import ConfigError, parse_quantity
-from ..io._units import _PARSE_ERRORS, UREG
+from ..io._units import _PARSE_ERRORS, registry
 
 EXTRA_DIMENSIONS = {
     "force": ("a force", {"kilogram": 1, "meter": 1, "second": -2}, "N", "250 kN"),
@@ -27,7 +27,7 @@ def quantity(value, dimension: str, key: str) -> float:
         raise fail
     if isinstance(value, str):
         try:
-            base = UREG.Quantity(value.strip()).to_base_units()
+            base = registry().Quantity(value.strip()).to_base_units()
         except _PARSE_ERRORS:
             raise fail from None
         if dict(base.unit_items()) != base_units:
