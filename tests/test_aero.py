@@ -121,6 +121,22 @@ def test_vmap_jit_and_grad_over_models():
     assert float(grads.CW) == pytest.approx(abs(math.sin(alpha)) ** 3)
 
 
+def test_coefficients_at_sin_cos_equal_coefficients_at_alpha():
+    """The planar equations pass (sin alpha, cos alpha): the full-circle law's own formulas
+    and the default (atan2, then `coefficients`) of the other laws equal `coefficients` at
+    alpha in (-pi, pi]."""
+    alpha = np.linspace(-math.pi, math.pi, 721)[1:]
+    models = [
+        NICE,
+        LinearAero(CD0=0.4, CL_alpha=3.0, CM_alpha=-1.5),
+        ConstantDragAero(1.1),
+        TabulatedAero.from_csv(EXAMPLE / "flat_plate_aero.csv"),
+    ]
+    for model in models:
+        direct = model.coefficients_at(jnp.sin(alpha), jnp.cos(alpha))
+        np.testing.assert_allclose(direct, model.coefficients(alpha), rtol=1e-13, atol=1e-14)
+
+
 # ---------------------------------------------------------------- LinearAero, ConstantDragAero
 
 

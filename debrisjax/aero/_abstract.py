@@ -3,6 +3,7 @@
 import abc
 
 import equinox as eqx
+import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
 
 
@@ -23,3 +24,12 @@ class AbstractAero(eqx.Module):
         self, alpha: ArrayLike
     ) -> tuple[Float[Array, "..."], Float[Array, "..."], Float[Array, "..."]]:
         """Lift, drag and pitching-moment coefficients at angle of attack `alpha` [rad]."""
+
+    def coefficients_at(
+        self, sin_alpha: ArrayLike, cos_alpha: ArrayLike
+    ) -> tuple[Float[Array, "..."], Float[Array, "..."], Float[Array, "..."]]:
+        """`coefficients` at the angle of attack whose sine and cosine are given (a unit
+        vector). This default recovers alpha by atan2; a law of sin and cos alone overrides
+        it and spares the planar equations an atan2 and two trigonometric calls per
+        evaluation."""
+        return self.coefficients(jnp.arctan2(sin_alpha, cos_alpha))

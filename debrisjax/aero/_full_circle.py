@@ -71,7 +71,13 @@ class FullCircleAero(AbstractAero):
     ) -> tuple[Float[Array, "..."], Float[Array, "..."], Float[Array, "..."]]:
         """`(C_L, C_D, C_M)` at angle of attack `alpha` [rad], any real value and shape."""
         alpha = jnp.asarray(alpha, dtype=float)
-        s, c = jnp.sin(alpha), jnp.cos(alpha)
+        return self.coefficients_at(jnp.sin(alpha), jnp.cos(alpha))
+
+    def coefficients_at(
+        self, sin_alpha: ArrayLike, cos_alpha: ArrayLike
+    ) -> tuple[Float[Array, "..."], Float[Array, "..."], Float[Array, "..."]]:
+        """`(C_L, C_D, C_M)` from sin(alpha) and cos(alpha) directly (no trigonometry)."""
+        s, c = sin_alpha, cos_alpha
         s2 = s * s
         C_L = self.CL_alpha * s * c
         C_D = self.CD0 + self.CL_alpha * s2 + self.CW * s2 * jnp.abs(s)

@@ -37,6 +37,18 @@ def angle_of_attack(theta, u_air, w):
     return safe_atan2(sin_part, cos_part)
 
 
+def _alpha_direction(theta, u_air, w, airspeed):
+    """(sin alpha, cos alpha) of `angle_of_attack` as the air-relative velocity rotated into
+    body axes over the airspeed: no atan2, no trigonometry of alpha. (0, 1), i.e. alpha = 0,
+    with zero gradient at V = 0."""
+    sin_theta, cos_theta = jnp.sin(theta), jnp.cos(theta)
+    moving = airspeed > 0
+    speed = jnp.where(moving, airspeed, 1.0)  # double where: no 0/0 in the unused branch
+    sin_alpha = jnp.where(moving, (u_air * sin_theta - w * cos_theta) / speed, 0.0)
+    cos_alpha = jnp.where(moving, (u_air * cos_theta + w * sin_theta) / speed, 1.0)
+    return sin_alpha, cos_alpha
+
+
 class PlanarModel(AbstractModel):
     """m du/dt = -D cos(gamma) - L sin(gamma), m dw/dt = -D sin(gamma) + L cos(gamma) - m g,
     I dq/dt = M, written with the air-relative velocity components so that nothing divides
@@ -55,8 +67,9 @@ class PlanarModel(AbstractModel):
 
     def vector_field(self, t, state: PlanarState, body: Body, env: Environment):
         u_air, w_air, airspeed = _air_relative(state, env)
-        alpha = angle_of_attack(state.theta, u_air, w_air)
-        c_l, c_d, c_m = body.aero.coefficients(alpha)
+        c_l, c_d, c_m = body.aero.coefficients_at(
+            *_alpha_direction(state.theta, u_air, w_air, airspeed)
+        )
         rho = env.atmosphere.density(state.z)
         half_rho_s_v = 0.5 * rho * body.reference_area * airspeed
         force_x = half_rho_s_v * (-c_d * u_air - c_l * w_air)
