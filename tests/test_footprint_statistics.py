@@ -12,6 +12,7 @@ from scipy import integrate, special, stats
 
 from debrisjax import footprint as fp
 from debrisjax.footprint import _density
+from debrisjax.plotting import plot_footprint
 
 MEAN = np.array([25e3, -800.0])  # m
 COV = np.array([[4e6, 1.2e6], [1.2e6, 1e6]])  # m^2: sigma 2 km x 1 km, correlation 0.6
@@ -307,7 +308,7 @@ def test_planar_footprint(planar, tmp_path):
         for f in fp.to_geojson(SITE, statistics=s, contours=(contour,))["features"]
     ]
     assert kinds == ["Point"] + ["LineString"] * 4
-    figure = fp.plot_footprint(s, x, contours=(contour,))
+    figure = plot_footprint(s, x, contours=(contour,))
     figure.savefig(tmp_path / "planar.png")
     assert (tmp_path / "planar.png").read_bytes()[:4] == b"\x89PNG"
 
@@ -320,7 +321,7 @@ def test_coincident_points_do_not_crash():
 
 
 def test_plot_footprint(tmp_path, statistics, grid, points):
-    figure = fp.plot_footprint(
+    figure = plot_footprint(
         statistics, *points, contours=fp.containment_contours(grid), max_points=5000
     )
     assert isinstance(figure, Figure)

@@ -1,4 +1,9 @@
-"""Figures, animation and the exact time derivatives of alpha and gamma they show."""
+"""Figures, animation and the exact time derivatives of alpha and gamma they show; the domain
+packages leave matplotlib to `debrisjax.plotting`."""
+
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -40,6 +45,16 @@ def test_plot_api(tmp_path):
     (gif,) = animate_flight(flight.trajectory, 2.0, tmp_path, stem="short", max_frames=12)
     with Image.open(gif) as image:
         assert image.n_frames == 12
+
+
+def test_domain_packages_do_not_import_matplotlib():
+    """Nor the plotting layer (the import direction is plotting -> footprint, safety)."""
+    code = (
+        "import sys, debrisjax.footprint, debrisjax.safety; "
+        "assert not {'matplotlib', 'debrisjax.plotting'} & set(sys.modules)"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}  # the same debrisjax as here
+    subprocess.run([sys.executable, "-c", code], check=True, env=env)
 
 
 @pytest.fixture(scope="module")

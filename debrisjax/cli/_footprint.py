@@ -108,7 +108,6 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
         containment_contours,
         footprint_statistics,
         impact_grid,
-        plot_footprint,
         write_geojson,
         write_kml,
     )
@@ -146,6 +145,8 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
     }
     paths = [atomic_write(out / "footprint.json", json.dumps(footprint, indent=1) + "\n")]
     if plots:
+        from debrisjax.plotting import plot_footprint
+
         figure = plot_footprint(statistics, x, contours=contours)
         figure.savefig(out / "footprint.png", dpi=150)
         paths.append(out / "footprint.png")

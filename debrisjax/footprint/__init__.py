@@ -1,5 +1,6 @@
 """Monte Carlo debris footprints (NumPy): impact statistics, kernel-density probability grids
-and containment contours, WGS84 geodetic export (GeoJSON, KML) and a figure."""
+and containment contours, WGS84 geodetic export (GeoJSON, KML). The figure is
+`debrisjax.plotting.plot_footprint`."""
 
 from ._density import Contour as Contour
 from ._density import ImpactGrid as ImpactGrid
@@ -12,7 +13,6 @@ from ._geodetic import to_kml as to_kml
 from ._geodetic import vincenty_direct as vincenty_direct
 from ._geodetic import write_geojson as write_geojson
 from ._geodetic import write_kml as write_kml
-from ._plot import plot_footprint as plot_footprint
 from ._statistics import Extents as Extents
 from ._statistics import FootprintStatistics as FootprintStatistics
 from ._statistics import SigmaEllipse as SigmaEllipse

@@ -1,7 +1,10 @@
-"""Figures of simulated falls (matplotlib, Agg canvas, no pyplot state)."""
+"""Figures of simulated falls, impact footprints and safety-area envelopes (matplotlib, Agg
+canvas, no pyplot state)."""
 
 from ._animation import animate_flight as animate_flight
+from ._envelope import plot_envelope as plot_envelope
 from ._flight import plot_flight as plot_flight
+from ._footprint import plot_footprint as plot_footprint
 from ._overlay import plot_overlay as plot_overlay
 from ._overlay import plot_sweep as plot_sweep
 from ._tornado import plot_tornado as plot_tornado

@@ -1,7 +1,7 @@
 """Safety areas along a launch trajectory: for a list of failure times, the impact footprints
 of a fragment catalog released with breakup velocity increments from the nominal vehicle
 state, the downrange envelope of the safety area and the expected casualties
-(docs/safety_area.md)."""
+(docs/safety_area.md). The figure is `debrisjax.plotting.plot_envelope`."""
 
 from ._breakup import Breakup as Breakup
 from ._breakup import Fixed as Fixed
@@ -15,7 +15,6 @@ from ._config import safety_config_from_dict as safety_config_from_dict
 from ._envelope import class_footprint as class_footprint
 from ._envelope import safety_summary as safety_summary
 from ._gravity_turn import GravityTurn as GravityTurn
-from ._plot import plot_envelope as plot_envelope
 from ._population import PopulationStrip as PopulationStrip
 from ._report import safety_rows as safety_rows
 from ._report import write_results as write_results

@@ -90,8 +90,8 @@ def write_results(
     if casualties is not None:
         paths.append(write_json(out_dir / "casualties.json", casualties))
     if plots:
+        from ..plotting import plot_envelope
         from ..plotting._save import save_png
-        from ._plot import plot_envelope
 
         paths.append(save_png(plot_envelope(summary), out_dir / "envelope.png"))
     return paths

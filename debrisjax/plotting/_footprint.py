@@ -1,10 +1,10 @@
-"""Figure of an impact footprint, drawn on a bare `matplotlib.figure.Figure` (no pyplot state)."""
+"""Figure of an impact footprint (matplotlib, bare `Figure`, no pyplot state)."""
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from ._density import Contour
-from ._statistics import FootprintStatistics, impact_points
+from ..footprint import Contour, FootprintStatistics
+from ..footprint._statistics import impact_points
 
 
 def plot_footprint(
