@@ -1,5 +1,5 @@
 """Safety areas: gravity-turn ascent, release states, vacuum impacts, envelope, expected
-casualties, reproducibility, config errors and the `safety-area` command."""
+casualties, reproducibility, per-class solvers, config errors and the `safety-area` command."""
 
 import copy
 import dataclasses
@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from debrisjax._constants import G0
+from debrisjax._status import Status
 from debrisjax.cli import main
 from debrisjax.io import ConfigError
 from debrisjax.safety import (
@@ -299,6 +300,41 @@ def test_same_seed_same_draws_whatever_the_class_order_or_sample_count(drag):
     )
 
 
+# --- per-class solver settings -------------------------------------------------------------
+
+DAMPED = {  # light and strongly pitch-damped: a stiff fall (eigenvalue ~ -300 1/s)
+    "mass": "0.5 kg", "length": "0.3 m", "radius": "0.05 m", "inertia": "0.0041 kg*m^2",
+    "aero": {"model": "full_circle", "CD0": 0.8, "CL_alpha": 1.0, "CW": 1.5, "CM_alpha": -0.3,
+             "CMq": -200.0},
+}  # fmt: skip
+
+
+def test_a_class_solver_overrides_the_shared_one(tmp_path):
+    """Under the shared tsit5 the stiff class runs out of steps (it needs thousands); with its
+    own solver = "auto" (rodas5p, decided from its nominal body: hundreds of steps) it lands,
+    and the other class keeps the shared solver and its impacts."""
+    data = vacuum_data(tmp_path)
+    del data["atmosphere"]  # USSA76
+    data["fragment"][1]["body"] = DAMPED
+    data["simulation"] = {"solver": "tsit5", "rtol": 1e-6, "atol": 1e-9, "max_steps": 1000}
+    shared = run_safety_area(safety_config_from_dict(data, tmp_path), samples=2)
+    data["fragment"][1]["solver"] = "auto"
+    config = safety_config_from_dict(data, tmp_path)
+    own = run_safety_area(config, samples=2)
+    assert shared.solvers == ("tsit5", "tsit5") and own.solvers == ("tsit5", "rodas5p")
+    for f in range(2):
+        assert np.all(shared.impacts[f][1]["status"] == Status.MAX_STEPS)
+        assert np.all(own.impacts[f][1]["status"] == Status.IMPACT)
+        np.testing.assert_array_equal(
+            own.impacts[f][0]["impact_x"], shared.impacts[f][0]["impact_x"]
+        )
+    assert config.resolved["simulation"]["solver"] == "tsit5"
+    assert config.resolved["fragment"][1]["solver"] == "auto"
+    assert "solver" not in config.resolved["fragment"][0]
+    classes = safety_summary(config, own)["failure_times"][0]["classes"]
+    assert [c["solver"] for c in classes] == ["tsit5", "rodas5p"]
+
+
 # --- config errors --------------------------------------------------------------------------
 
 
@@ -337,6 +373,12 @@ def _set(data: dict, path: list, value):
         (["launch", "gravity_turn"], {}, "launch", "exactly one"),
         (["population"], {"strip": "nowhere.csv"}, "population.strip", "not found"),
         (["simulation", "rtol"], 2.0, "simulation.rtol", "(0, 1]"),
+        (["fragment", 1, "solver"], "rodas", "fragment[1].solver",
+         "= 'rodas': expected one of 'tsit5', 'dopri5', 'dopri8', 'kvaerno3', 'kvaerno4', "
+         "'kvaerno5', 'ros23', 'rodas5p', 'auto' (did you mean 'rodas5p'?)"),
+        (["fragment", 0, "rtol"], 0.0, "fragment[0].rtol", "(0, 1]"),
+        (["fragment", 0, "atol"], "1 m", "fragment[0].atol", "dimensionless"),
+        (["fragment", 0, "max_steps"], 0, "fragment[0].max_steps", "integer >= 1"),
     ],
 )  # fmt: skip
 def test_config_errors_name_the_key(tmp_path, path, value, key, words):

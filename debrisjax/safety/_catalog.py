@@ -9,18 +9,24 @@ its own dispersion, a casualty area and a breakup velocity-increment distributio
     count = 2                      # fragments of this class per breakup (integer >= 1)
     casualty_area = "8 m^2"        # area on the ground where a person would be hit [m^2]
     delta_v = { dist = "fixed", value = "5 m/s" }        # optional: overrides [breakup]
+    solver = "rodas5p"             # optional, like rtol, atol, max_steps: replaces the
+                                   # shared [simulation] value for this class
     [fragment.initial]             # optional: angle_of_attack, pitch_rate at release (0)
     [fragment.body]                # like [body] of a scenario (preset allowed)
     [fragment.body.aero]           # like [body.aero]
     [fragment.dispersion]          # like [dispersion], for this class's parameters
 
 delta_v dists: "maxwell" (sigma), "fixed" (value), "uniform" (low, high), "normal" (mean, std;
-truncated at 0), "lognormal" (median, sigma: dimensionless); speeds take units.
+truncated at 0), "lognormal" (median, sigma: dimensionless); speeds take units. A class's
+solver = "auto" is decided from its nominal body, released at the vehicle's state at the first
+failure time (one solver per class).
 """
 
 import dataclasses
+import math
 import zlib
 
+from .._solvers import SOLVERS
 from ..distributions import LogNormal, TruncatedNormal, Uniform
 from ..io import ConfigError, Scenario, scenario_from_dict
 from ..io._schema import Reader
@@ -42,7 +48,12 @@ _MAGNITUDES = {
     "lognormal": LogNormal,
 }
 """delta_v dist -> its distribution, from the values of its keys in order."""
-FRAGMENT_KEYS = ("name", "count", "casualty_area", "delta_v", "initial", "body", "dispersion")
+CLASS_SIMULATION_KEYS = ("solver", "rtol", "atol", "max_steps")
+"""[[fragment]] keys that override the shared [simulation] value of the same name."""
+FRAGMENT_KEYS = (
+    "name", "count", "casualty_area", "delta_v", *CLASS_SIMULATION_KEYS, "initial", "body",
+    "dispersion",
+)  # fmt: skip
 RELEASE_KEYS = ("initial.x", "initial.altitude", "initial.speed", "initial.flight_path_angle")
 """Set per fragment from the nominal trajectory and the breakup: not dispersible per class."""
 
@@ -50,9 +61,10 @@ RELEASE_KEYS = ("initial.x", "initial.altitude", "initial.speed", "initial.fligh
 @dataclasses.dataclass(frozen=True, eq=False)
 class FragmentClass:
     """One class of the catalog: `count` fragments per breakup, each of `casualty_area`
-    [m^2]; `scenario` holds its body, aero, dispersion and the shared environment (its
-    [initial] is a placeholder: every sample's release state replaces it); `breakup` draws its
-    velocity increments; `resolved` is its table in SI."""
+    [m^2]; `scenario` holds its body, aero, dispersion, the shared environment and the shared
+    [simulation] with the class's overrides (its [initial] is a placeholder: every sample's
+    release state replaces it); `breakup` draws its velocity increments; `resolved` is its
+    table in SI."""
 
     name: str
     count: int
@@ -102,12 +114,31 @@ def read_delta_v(reader: Reader, spec, where: str) -> tuple[Breakup, dict]:
     return Breakup(magnitude), {"dist": dist, **v}
 
 
+def read_class_simulation(reader: Reader, table: dict, where: str) -> dict:
+    """The `CLASS_SIMULATION_KEYS` given in a [[fragment]] table, checked as in [simulation]."""
+    out = {}
+    if "solver" in table:
+        out["solver"] = reader.choice(table, where, "solver", (*SOLVERS, "auto"))
+    for key, high in (("rtol", 1.0), ("atol", math.inf)):
+        if key in table:
+            out[key] = reader.quantity(table, where, key, "dimensionless")
+            if not 0.0 < out[key] <= high:
+                raise ConfigError(
+                    f"{where}.{key} = {table[key]!r}: must be in (0, {high:g}]",
+                    key=f"{where}.{key}",
+                )
+    if "max_steps" in table:
+        out["max_steps"] = reader.integer(table, where, "max_steps", 0)
+    return out
+
+
 def read_fragment(
     reader: Reader, data, index: int, shared: dict, placeholder: dict, default_breakup
 ) -> FragmentClass:
     """[[fragment]] number `index` -> its `FragmentClass`. `shared` holds the [atmosphere],
     [wind] and [simulation] tables of every class, `placeholder` the release state of its
-    [initial], `default_breakup` the (Breakup, resolved) of [breakup]."""
+    [initial], `default_breakup` the (Breakup, resolved) of [breakup]. The class's solver,
+    rtol, atol and max_steps replace those of the shared [simulation]."""
     where = f"fragment[{index}]"
     t = reader.table(
         data, where, FRAGMENT_KEYS, required=("name", "count", "casualty_area", "body")
@@ -129,6 +160,7 @@ def read_fragment(
         )
     else:
         breakup, breakup_resolved = default_breakup
+    overrides = read_class_simulation(reader, t, where)
     attitude = reader.table(
         t.get("initial", {}), f"{where}.initial", ("angle_of_attack", "pitch_rate")
     )
@@ -139,6 +171,9 @@ def read_fragment(
         **shared,
         **({"dispersion": t["dispersion"]} if "dispersion" in t else {}),
     }
+    simulation = shared.get("simulation", {})
+    if overrides and isinstance(simulation, dict):  # else scenario_from_dict reports the table
+        config["simulation"] = {**simulation, **overrides}
     try:
         scenario = scenario_from_dict(config, reader.base_dir)
     except ConfigError as exc:
@@ -156,6 +191,7 @@ def read_fragment(
         "count": count,
         "casualty_area": area,
         "delta_v": breakup_resolved,
+        **overrides,
         "body": scenario.resolved["body"],
         "initial": {k: scenario.resolved["initial"][k] for k in ("angle_of_attack", "pitch_rate")},
         **({"dispersion": scenario.resolved["dispersion"]} if "dispersion" in t else {}),

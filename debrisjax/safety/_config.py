@@ -18,7 +18,8 @@ Schema (a plain number is SI; a string carries units):
                     (probability of the containment intervals), bootstrap = 1000 (resamples of
                     the confidence intervals), confidence = 0.95 (their level), lanes = 64
                     (fragments per compiled vmapped solve: speed only, results do not change)
-    [atmosphere], [wind], [simulation]   as in a scenario, shared by every class
+    [atmosphere], [wind], [simulation]   as in a scenario, shared by every class (a class may
+                    set its own solver, rtol, atol, max_steps)
 """
 
 import dataclasses
@@ -28,7 +29,7 @@ import numpy as np
 
 from .._constants import G0
 from ..io import ConfigError, parse_quantity
-from ..io._config import read_toml
+from ..io._config import _read_simulation, read_toml
 from ..io._schema import Reader
 from ..montecarlo import DEFAULT_LANES
 from ._catalog import FragmentClass, read_delta_v, read_fragment
@@ -143,7 +144,8 @@ def safety_config_from_dict(
         "fragment": [f.resolved for f in fragments],
         **({} if population is None else {"population": population_resolved}),
         "safety": safety,
-        **{k: fragments[0].scenario.resolved[k] for k in ("atmosphere", "wind", "simulation")},
+        **{k: fragments[0].scenario.resolved[k] for k in ("atmosphere", "wind")},
+        "simulation": _read_simulation(Reader(reader.base_dir), sim),  # without class overrides
     }
     return SafetyConfig(
         name=name,

@@ -96,7 +96,12 @@ def safety_summary(config, run) -> dict:
                 seed=seed,
             )
             fails = failures(status)
-            row = {"name": fragment.name, "count": fragment.count, "samples": int(status.size)}
+            row = {
+                "name": fragment.name,
+                "count": fragment.count,
+                "solver": run.solvers[c],
+                "samples": int(status.size),
+            }
             classes.append({**row, "failed": sum(fails.values()), "failures": fails, **footprint})
         nominal = {k: float(v[f]) for k, v in run.nominal.items()}
         times.append(

@@ -9,7 +9,8 @@ depend on the other classes, their order or the sample count. From that key it d
 dispersion (as `Dispersion.sample`) and its breakup increment (`Breakup.sample`). Its release
 state is the nominal vehicle state at the failure time plus the increment; the solves run in
 fixed-width blocks of `lanes` fragments (`debrisjax.montecarlo.ChunkSolver`), so results do not
-depend on `lanes` either.
+depend on `lanes` either. Each class runs with its own solver settings (the shared [simulation]
+with the class's overrides; "auto" decided once per class by `debrisjax.io.fixed_solver`).
 """
 
 import dataclasses
@@ -19,6 +20,7 @@ import jax
 import numpy as np
 
 from .._status import Status
+from ..io import fixed_solver
 from ..montecarlo import ChunkSolver
 from ._breakup import release_velocity
 from ._catalog import RELEASE_KEYS
@@ -34,11 +36,13 @@ class SafetyRun:
     sample_id, delta_v [m/s], delta_v_direction [rad], every dispersed and release key path
     (SI), and the `debrisjax.montecarlo.OUTPUTS` columns (impact_x [m], status, ...).
     `nominal` maps x, altitude, speed, flight_path_angle to (F,) SI values at the failure
-    times; `classes` holds the class names."""
+    times; `classes` holds the class names and `solvers` the solver each ran with ("auto"
+    decided)."""
 
     failure_times: np.ndarray
     nominal: dict
     classes: tuple[str, ...]
+    solvers: tuple[str, ...]
     samples: int
     seed: int
     impacts: tuple
@@ -95,8 +99,9 @@ def run_safety_area(config, *, samples=None, seed=None, lanes=None, progress=Non
     nominal = config.trajectory.state_at(config.failure_times)
     ids = np.arange(samples)
     impacts = [[None] * len(config.fragments) for _ in config.failure_times]
+    solvers = tuple(fixed_solver(fragment.scenario) for fragment in config.fragments)
     for c, fragment in enumerate(config.fragments):
-        scenario = fragment.scenario
+        scenario = dataclasses.replace(fragment.scenario, solver=solvers[c])
         solver = ChunkSolver(scenario, (*scenario.dispersion.names, *RELEASE_KEYS), lanes)
         for f in range(len(config.failure_times)):
             state = {key: float(values[f]) for key, values in nominal.items()}
@@ -113,6 +118,7 @@ def run_safety_area(config, *, samples=None, seed=None, lanes=None, progress=Non
         failure_times=np.asarray(config.failure_times),
         nominal=nominal,
         classes=tuple(f.name for f in config.fragments),
+        solvers=solvers,
         samples=samples,
         seed=seed,
         impacts=tuple(tuple(row) for row in impacts),
