@@ -207,7 +207,7 @@ def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenari
     initial, initial_resolved = read_initial(reader, data["initial"])
     atmosphere, atmosphere_resolved = read_atmosphere(reader, data.get("atmosphere", {}))
     wind, wind_resolved = read_wind(reader, data.get("wind", {}))
-    sim = _read_simulation(reader, data.get("simulation", {}))
+    sim = read_simulation(reader, data.get("simulation", {}))
     _check_altitudes(atmosphere, initial.altitude, sim["ground_altitude"])
     body_name = (
         body_resolved["name"]
@@ -275,7 +275,7 @@ def _read_site(reader: Reader, data) -> dict:
     return site
 
 
-def _read_simulation(reader: Reader, data) -> dict:
+def read_simulation(reader: Reader, data) -> dict:
     """[simulation] -> its resolved table."""
     t = reader.table(data, "simulation", SIMULATION_KEYS)
     p = "simulation"

@@ -29,7 +29,7 @@ import numpy as np
 
 from .._constants import G0
 from ..io import ConfigError, parse_quantity
-from ..io._config import _read_simulation, read_toml
+from ..io._config import read_simulation, read_toml
 from ..io._schema import Reader
 from ..montecarlo import DEFAULT_LANES
 from ._catalog import FragmentClass, read_delta_v, read_fragment
@@ -145,7 +145,7 @@ def safety_config_from_dict(
         **({} if population is None else {"population": population_resolved}),
         "safety": safety,
         **{k: fragments[0].scenario.resolved[k] for k in ("atmosphere", "wind")},
-        "simulation": _read_simulation(Reader(reader.base_dir), sim),  # without class overrides
+        "simulation": read_simulation(Reader(reader.base_dir), sim),  # without class overrides
     }
     return SafetyConfig(
         name=name,
