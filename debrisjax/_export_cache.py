@@ -17,6 +17,8 @@ is static), so the cached program is the one the uncached call runs. Any failure
 the key cannot describe, a program jax.export cannot serialise, e.g. with EQX_ON_ERROR=raise
 host callbacks, an unreadable or stale file) falls back to calling the function itself; the
 cache is off where an export could not succeed (see `enabled`).
+A program without LAPACK calls is called without jaxlib's LAPACK initialisation, which
+`Exported.call` would otherwise run on CPU (`_lapack_initialisation`).
 DEBRISJAX_EXPORT_CACHE=0 turns the cache off. Files are written atomically. Serialisation
 needs the `flatbuffers` package (without it every call falls back).
 """
@@ -31,6 +33,7 @@ import importlib.util
 import json
 import os
 import pathlib
+import re
 import tempfile
 
 import jax
@@ -38,7 +41,9 @@ import numpy as np
 
 ENABLE_ENV = "DEBRISJAX_EXPORT_CACHE"
 """Environment variable: "0" turns the export cache off; "debug" reports every fallback."""
-_MAGIC = b"debrisjax-export-1\n"
+_MAGIC = b"debrisjax-export-2\n"
+_NOT_LAPACK = {"Sharding", "SPMDFullToShardShape", "SPMDShardToFullShape"}
+"""Custom-call targets of exported programs that are not jaxlib's LAPACK/BLAS kernels."""
 _VERSIONED = ("jax", "jaxlib", "diffrax", "equinox", "optimistix", "lineax", "numpy")
 
 
@@ -239,7 +244,29 @@ def _export(function, args, kwargs, dynamic):
         return out_leaves
 
     exported = jax.export.export(jax.jit(program))(*dynamic)
+    targets = set(re.findall(r"custom_call @([\w.]+)", exported.mlir_module()))
+    spec["lapack"] = bool(targets - _NOT_LAPACK)  # any other custom call may be a LAPACK one
     return spec, exported
+
+
+@contextlib.contextmanager
+def _lapack_initialisation(needed: bool):
+    """`Exported.call` on CPU initialises jaxlib's LAPACK kernels, which imports SciPy's BLAS
+    and LAPACK wrappers (0.17-0.25 s measured, a tenth of a warm `debrisjax simulate`), whether
+    or not the program calls LAPACK. For a program that does not (recorded at export time),
+    the initialisation is skipped while it is called; JAX's own computations initialise LAPACK
+    when they need it."""
+    from jax._src.export import _export as jax_export
+
+    original = getattr(jax_export, "_ensure_backends_initialized", None)
+    if needed or original is None:  # the private hook moved: leave JAX as it is
+        yield
+        return
+    jax_export._ensure_backends_initialized = lambda platforms: None
+    try:
+        yield
+    finally:
+        jax_export._ensure_backends_initialized = original
 
 
 def call(function, *args, cache_folder=None, **kwargs):
@@ -282,7 +309,8 @@ def call(function, *args, cache_folder=None, **kwargs):
 
                 warnings.warn(f"export cache: cannot write {path}: {exc}", stacklevel=2)
     try:
-        return _decode(spec["out"], exported.call(*dynamic))
+        with _lapack_initialisation(spec.get("lapack", True)):
+            return _decode(spec["out"], exported.call(*dynamic))
     except Exception as exc:
         return _fallback(function, args, kwargs, exc)
 

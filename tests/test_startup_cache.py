@@ -59,6 +59,38 @@ def test_hit_returns_the_uncached_result_and_writes_one_file(tmp_path):
     assert len(_files(tmp_path)) == 1
 
 
+def _solve(a, b):
+    return jnp.linalg.solve(a, b)  # LAPACK's getrf/getrs on CPU
+
+
+@needs_flatbuffers
+def test_lapack_is_initialised_only_for_programs_that_call_it(tmp_path, monkeypatch):
+    """The export records whether the program calls LAPACK; calling one that does not skips
+    jaxlib's LAPACK initialisation, one that does still gets it (and solves correctly)."""
+    from jax._src.export import _export as jax_export
+
+    initialised = []
+    original = jax_export._ensure_backends_initialized
+    monkeypatch.setattr(
+        jax_export,
+        "_ensure_backends_initialized",
+        lambda platforms: initialised.append(platforms) or original(platforms),
+    )
+    a = jnp.asarray([[4.0, 1.0], [2.0, 3.0]])
+    b = jnp.asarray([1.0, 2.0])
+    model, x = Scale(2.0, jnp.asarray(0.5)), jnp.linspace(0.0, 1.0, 7)
+    affine = _affine(model, x)
+    for loaded in (False, True):  # exported (tracing may initialise LAPACK), then loaded
+        initialised.clear()
+        assert _same(_export_cache.call(_affine, model, x, cache_folder=tmp_path), affine)
+        assert initialised == [] or not loaded
+        solved = _export_cache.call(_solve, a, b, cache_folder=tmp_path)
+        np.testing.assert_allclose(solved, np.linalg.solve(a, b), rtol=1e-14)
+        assert initialised != []
+    specs = {p.name.split("-")[0]: _export_cache._load(p)[0]["lapack"] for p in tmp_path.iterdir()}
+    assert specs == {"_affine": False, "_solve": True}
+
+
 @needs_flatbuffers
 def test_static_values_shapes_and_keywords_key_the_program(tmp_path):
     x = jnp.linspace(0.0, 1.0, 7)
@@ -79,9 +111,9 @@ def test_a_damaged_file_is_replaced(tmp_path):
     model, x = Scale(2.0, jnp.asarray(0.5)), jnp.linspace(0.0, 1.0, 7)
     _export_cache.call(_affine, model, x, cache_folder=tmp_path)
     (path,) = tmp_path.glob("*.jaxexport")
-    path.write_bytes(b"debrisjax-export-1\n garbage")
+    path.write_bytes(_export_cache._MAGIC + b" garbage")
     assert _same(_export_cache.call(_affine, model, x, cache_folder=tmp_path), _affine(model, x))
-    assert path.read_bytes().startswith(b"debrisjax-export-1\n") and path.stat().st_size > 100
+    assert path.read_bytes().startswith(_export_cache._MAGIC) and path.stat().st_size > 100
 
 
 def test_fallbacks_write_nothing(tmp_path, monkeypatch):
