@@ -67,13 +67,17 @@ def metrics(params, rate, adjoint, n_params):
     return jnp.stack([impact.x, impact.time, impact.speed])
 
 
-def timed(function, *args):
+def timed(function, *args, repeats=5):
+    """(compile s, best run s of `repeats`): single runs of 10-400 ms varied by 2x."""
     start = time.perf_counter()
     compiled = jax.jit(function).lower(*args).compile()
     compile_s = time.perf_counter() - start
-    start = time.perf_counter()
-    jax.block_until_ready(compiled(*args))
-    return compile_s, time.perf_counter() - start
+    runs = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        jax.block_until_ready(compiled(*args))
+        runs.append(time.perf_counter() - start)
+    return compile_s, min(runs)
 
 
 def scipy_fd_seconds(rate, n_params, step=1e-6):

@@ -24,7 +24,10 @@ over N; then the case's best solver in these layouts:
 - `PI 0.3/0.4` (experiment): the step-size controller of `debrisjax.simulate` swapped, inside
   this benchmark only, for `diffrax.PIDController(pcoeff=0.3, icoeff=0.4)` (simulate has no
   argument for it);
-- `ChunkSolver L`: `debrisjax.montecarlo.ChunkSolver`, the Monte Carlo path's solve.
+- `ChunkSolver L`: `debrisjax.montecarlo.ChunkSolver`, the Monte Carlo path's solve (its
+  warm-up runs one block on every device, so each device's compilation is left out);
+- `rtol R atol A`: the sorted device blocks at other tolerances, for the speed at equal
+  accuracy (non-stiff 5e-6 and 1e-5; stiff 5e-8, tighter than Radau's error, and 1e-5).
 
 The impact-range error of every method is measured against a tight reference (debrisjax Dopri8
 at rtol = atol = 1e-12 on the same samples), over all its samples and over the first samples,
@@ -329,7 +332,8 @@ def measure_chunk_solver(case, solver, gamma, alpha, rate, lanes, sort=True):
     values = dict(zip(NAMES, (gamma, alpha, rate), strict=True))
     with _Clock() as clock:
         chunk_solver = ChunkSolver(scenario, NAMES, lanes)
-        chunk_solver({name: v[:1] for name, v in values.items()})  # compiles one block
+        warm = lanes * len(chunk_solver.devices)  # one block on every device: each compiles
+        chunk_solver({name: np.resize(v, warm) for name, v in values.items()})
         expected_flight_time(scenario, values)
     compile_s = clock.wall
     with _Clock() as clock:
@@ -556,17 +560,27 @@ def _layouts(case_name, quick, devices):
                 "vmap",
                 dict(controller=dict(pcoeff=0.3, icoeff=0.4)),
             ),
-            (
-                f"rtol 1e-5 atol 1e-8, device blocks 256 x {d}, sorted",
-                "blocks",
-                dict(lanes=256, sort=True, devices=d, rtol=1e-5, atol=1e-8, large=True),
-            ),
+            *_tolerance_rows(((5e-6, 5e-9), (1e-5, 1e-8)), lanes=256, devices=d),
         ]
+    else:  # equal accuracy: tighter than Radau's error, looser towards BDF's
+        rows += _tolerance_rows(((5e-8, 5e-11), (1e-5, 1e-8)), lanes=64, devices=d)
     if quick:  # under 5 minutes: without the layouts that lost in full runs
         rows = [r for r in rows if r[0] not in ("blocks 64", "lax.map 64, sorted")]
         if case_name == "stiff":  # N = 256: blocks of 256 would leave one device idle
             rows = [r for r in rows if "256" not in r[0]]
     return rows
+
+
+def _tolerance_rows(tolerances, lanes, devices):
+    """Layout rows of the best layout at other (rtol, atol): speed at equal accuracy."""
+    return [
+        (
+            f"rtol {rtol:g} atol {atol:g}, device blocks {lanes} x {devices}, sorted",
+            "blocks",
+            dict(lanes=lanes, sort=True, devices=devices, rtol=rtol, atol=atol, large=True),
+        )
+        for rtol, atol in tolerances
+    ]
 
 
 def main():
