@@ -1,4 +1,5 @@
-"""Machine and version information printed and stored with every benchmark result."""
+"""Machine and version information printed and stored with every benchmark result, and the
+compile-then-time helper of the JAX benchmarks."""
 
 import json
 import os
@@ -43,3 +44,18 @@ def write_result(name: str, result: dict) -> pathlib.Path:
     path = folder / f"{name}.json"
     path.write_text(json.dumps({"machine": machine_info(), **result}, indent=2) + "\n")
     return path
+
+
+def timed(jitted, args, repeats: int) -> tuple[float, float]:
+    """(compile s, best run s of `repeats`) of the jitted function `jitted` on `args`."""
+    import jax
+
+    start = time.perf_counter()
+    program = jitted.lower(*args).compile()
+    compile_s = time.perf_counter() - start
+    runs = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        jax.block_until_ready(program(*args))
+        runs.append(time.perf_counter() - start)
+    return compile_s, min(runs)

@@ -15,13 +15,14 @@ import diffrax
 import jax
 import jax.numpy as jnp
 import numpy as np
-from _machine import machine_info, write_result
+from _machine import machine_info, timed, write_result
 from _scipy_model import impact as scipy_impact
 from throughput import ATOL, CASES, RTOL, samples
 
 import debrisjax as dj  # noqa: I001  (enables float64 before jax is used)
 
 CASE = CASES["nonstiff"]
+REPEATS = 5  # timed runs, the best kept: single runs of these 6-400 ms calls varied by 2x
 NAMES = [
     "CD0",
     "CM_alpha",
@@ -67,19 +68,6 @@ def metrics(params, rate, adjoint, n_params):
     return jnp.stack([impact.x, impact.time, impact.speed])
 
 
-def timed(function, *args, repeats=5):
-    """(compile s, best run s of `repeats`): single runs of 10-400 ms varied by 2x."""
-    start = time.perf_counter()
-    compiled = jax.jit(function).lower(*args).compile()
-    compile_s = time.perf_counter() - start
-    runs = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        jax.block_until_ready(compiled(*args))
-        runs.append(time.perf_counter() - start)
-    return compile_s, min(runs)
-
-
 def scipy_fd_seconds(rate, n_params, step=1e-6):
     def run(p):
         v, g, a = p[7], p[8], p[9]
@@ -112,9 +100,9 @@ def main():
             base = jax.vmap(lambda p, r: metrics(p, r, reverse, n_params))  # noqa: B023
             jac_fwd = jax.vmap(jax.jacfwd(lambda p, r: metrics(p, r, forward, n_params)))  # noqa: B023
             jac_rev = jax.vmap(jax.jacrev(lambda p, r: metrics(p, r, reverse, n_params)))  # noqa: B023
-            _, solve_s = timed(base, params, rates)
+            _, solve_s = timed(jax.jit(base), (params, rates), REPEATS)
             for mode, function in (("forward", jac_fwd), ("reverse", jac_rev)):
-                compile_s, run_s = timed(function, params, rates)
+                compile_s, run_s = timed(jax.jit(function), (params, rates), REPEATS)
                 row = dict(
                     n=n,
                     n_params=n_params,

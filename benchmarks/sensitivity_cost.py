@@ -12,11 +12,9 @@ Usage: python benchmarks/sensitivity_cost.py [--quick] [--repeats R]
 """
 
 import argparse
-import time
 
-import jax
 import numpy as np
-from _machine import machine_info, write_result
+from _machine import machine_info, timed, write_result
 
 import debrisjax as dj  # noqa: F401, I001  (enables float64 before jax is used)
 from debrisjax.io import load_scenario, parameters
@@ -33,19 +31,6 @@ METRICS = (
 CASES = [(20, 6), (20, 1), (2, 6)]
 """(parameters, metrics): all 20 parameters or body.mass and body.aero.CD0; the 6 metrics or
 impact_range alone."""
-
-
-def timed(function, args, repeats):
-    """(compile s, best run s) of jitted `function` on `args`."""
-    start = time.perf_counter()
-    program = function.lower(*args).compile()
-    compile_s = time.perf_counter() - start
-    runs = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        jax.block_until_ready(program(*args))
-        runs.append(time.perf_counter() - start)
-    return compile_s, min(runs)
 
 
 def main():
