@@ -20,11 +20,13 @@ EXPLICIT, STIFF = "tsit5", "rodas5p"
 def stiffness_ratio(
     model: AbstractModel, body: Body, initial: InitialConditions, env: Environment
 ) -> float:
-    """max(-Re lambda) / max(max |Im lambda|, smallest nonzero |lambda|) over the eigenvalues
-    lambda of d(vector field)/d(state) at release, and also at the same state slowed to
-    a tenth of its speed (a strongly damped pitch mode separates from the others as the
-    fragment slows). Large values mean a decay much faster than the motion an explicit
-    solver must follow anyway: stiffness."""
+    """max(-Re lambda) / max(max |Im lambda|, max Re lambda, min(smallest nonzero |lambda|,
+    max(-Re lambda))) over the eigenvalues lambda of d(vector field)/d(state) at release,
+    and also at the same state slowed to a tenth of its speed (a strongly damped pitch mode
+    separates from the others as the fragment slows). Large values mean a decay much faster
+    than the motion an explicit solver must follow anyway: stiffness. A growing mode (a
+    tumbling body past its static stability, whose pitch eigenvalues are +-sqrt(...)) is such
+    motion too: any solver must resolve it."""
     ratios = []
     for scale in (1.0, 0.1):
         slowed = eqx.tree_at(lambda i: i.speed, initial, initial.speed * scale)
@@ -36,9 +38,11 @@ def stiffness_ratio(
 
         eigenvalues = np.linalg.eigvals(np.asarray(jax.jacfwd(field)(flat)))
         decay = float(np.max(-eigenvalues.real, initial=0.0))
+        growth = float(np.max(eigenvalues.real, initial=0.0))
         magnitudes = np.abs(eigenvalues)
         slowest = float(np.min(magnitudes[magnitudes > 1e-12], initial=np.inf))
-        motion = max(float(np.max(np.abs(eigenvalues.imag))), min(slowest, decay), 1e-12)
+        oscillation = float(np.max(np.abs(eigenvalues.imag)))
+        motion = max(oscillation, growth, min(slowest, decay), 1e-12)
         ratios.append(decay / motion)
     return max(ratios)
 

@@ -62,6 +62,10 @@ def test_auto_solver_picks_by_stiffness():
     env, model = Environment(), dj.PlanarModel()
     assert stiffness_ratio(model, stiff_body, initial, env) > STIFFNESS_THRESHOLD
     assert stiffness_ratio(model, stage, initial, env) < STIFFNESS_THRESHOLD
+    # Released broadside (alpha = 2 rad, past static stability): the pitch mode grows as fast
+    # as it decays (eigenvalues +-), motion an explicit solver must follow anyway: not stiff.
+    broadside = dj.InitialConditions(0.0, 10e3, 300.0, -0.3, 2.0, -1.0)
+    assert stiffness_ratio(model, stage, broadside, env) < STIFFNESS_THRESHOLD
     auto = dj.simulate(stage, initial, solver="auto").impact
     explicit = dj.simulate(stage, initial, solver="tsit5").impact
     assert float(auto.x) == float(explicit.x)
