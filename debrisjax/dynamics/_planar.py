@@ -29,24 +29,26 @@ def _air_relative(state: PlanarState, env: Environment):
     return u_air, state.w, safe_norm(u_air, state.w)
 
 
+def _body_axis_velocity(theta, u_air, w):
+    """The air-relative velocity in body axes, V (sin alpha, cos alpha) [m/s]: its components
+    across and along the body axis (cos theta, sin theta)."""
+    sin_theta, cos_theta = jnp.sin(theta), jnp.cos(theta)
+    return u_air * sin_theta - w * cos_theta, u_air * cos_theta + w * sin_theta
+
+
 def angle_of_attack(theta, u_air, w):
     """alpha = theta - gamma wrapped to (-pi, pi], from the body axis (cos theta, sin theta)
     and the air-relative velocity, without forming gamma (finite gradients at V = 0)."""
-    sin_part = u_air * jnp.sin(theta) - w * jnp.cos(theta)
-    cos_part = u_air * jnp.cos(theta) + w * jnp.sin(theta)
-    return safe_atan2(sin_part, cos_part)
+    return safe_atan2(*_body_axis_velocity(theta, u_air, w))
 
 
 def _alpha_direction(theta, u_air, w, airspeed):
-    """(sin alpha, cos alpha) of `angle_of_attack` as the air-relative velocity rotated into
-    body axes over the airspeed: no atan2, no trigonometry of alpha. (0, 1), i.e. alpha = 0,
-    with zero gradient at V = 0."""
-    sin_theta, cos_theta = jnp.sin(theta), jnp.cos(theta)
+    """(sin alpha, cos alpha) of `angle_of_attack`: the body-axis velocity over the airspeed,
+    no atan2, no trigonometry of alpha. (0, 1), i.e. alpha = 0, with zero gradient at V = 0."""
+    sin_part, cos_part = _body_axis_velocity(theta, u_air, w)
     moving = airspeed > 0
     speed = jnp.where(moving, airspeed, 1.0)  # double where: no 0/0 in the unused branch
-    sin_alpha = jnp.where(moving, (u_air * sin_theta - w * cos_theta) / speed, 0.0)
-    cos_alpha = jnp.where(moving, (u_air * cos_theta + w * sin_theta) / speed, 1.0)
-    return sin_alpha, cos_alpha
+    return jnp.where(moving, sin_part / speed, 0.0), jnp.where(moving, cos_part / speed, 1.0)
 
 
 class PlanarModel(AbstractModel):
