@@ -51,11 +51,13 @@ class Trajectory(eqx.Module):
     density: Float[Array, " n"]
     state: PyTree
 
-    def columns(self) -> dict[str, np.ndarray]:
+    def columns(self, extra: dict | None = None) -> dict[str, np.ndarray]:
         """The valid rows of one (unbatched) trajectory as NumPy columns, keyed as
-        `TRAJECTORY_UNITS`."""
+        `TRAJECTORY_UNITS`, and the valid rows of the arrays of `extra` (each of shape (n,),
+        e.g. `debrisjax.trajectory_derivatives`) under their own keys."""
         keep = np.asarray(self.valid)
-        return {name: np.asarray(getattr(self, name))[keep] for name in TRAJECTORY_UNITS}
+        arrays = {name: getattr(self, name) for name in TRAJECTORY_UNITS} | (extra or {})
+        return {name: np.asarray(values)[keep] for name, values in arrays.items()}
 
 
 class Impact(eqx.Module):

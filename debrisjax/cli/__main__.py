@@ -1,5 +1,5 @@
 """`python -m debrisjax.cli`."""
 
-from ._main import main
+from ._main import console_main
 
-raise SystemExit(main())
+console_main()

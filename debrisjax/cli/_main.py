@@ -11,11 +11,16 @@ import os
 os.environ.setdefault("EQX_ON_ERROR", "nan")
 
 import argparse  # noqa: E402
+import atexit  # noqa: E402
+import contextlib  # noqa: E402
 import importlib.metadata  # noqa: E402
 import pathlib  # noqa: E402
 import sys  # noqa: E402
 import tomllib  # noqa: E402
+import typing  # noqa: E402
 import warnings  # noqa: E402
+
+from ._figure_process import FigureProcess  # noqa: E402
 
 _EXTRA_COMMANDS = []
 """Functions `register(subparsers)` of the commands defined in their own modules; each adds its
@@ -133,6 +138,22 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(f"cannot write the results: {exc}")
 
 
+def console_main() -> typing.NoReturn:
+    """The `debrisjax` executable and `python -m debrisjax.cli`: `main`, then the exit.
+
+    Once `main` has returned, every result is written and closed. The atexit handlers run
+    (logging, JAX's clean-up, a Dask cluster's shutdown), then the process ends without the
+    interpreter's tear-down of the JAX runtime and of every module, which costs 0.3 s, a tenth
+    of a warm `debrisjax simulate`.
+    """
+    code = main()
+    with contextlib.suppress(BrokenPipeError):  # e.g. `debrisjax validate x.toml | head`
+        sys.stdout.flush()
+        sys.stderr.flush()
+    atexit._run_exitfuncs()
+    os._exit(code)
+
+
 def _validate(args) -> int:
     from debrisjax.io import load_scenarios
     from debrisjax.io._schema import flatten
@@ -148,22 +169,23 @@ def _validate(args) -> int:
 def _simulate(args) -> int:
     from debrisjax.io import load_scenarios, summary_dict, write_summary_json, write_trajectory_csv
 
-    scenarios = load_scenarios(args.config)
-    args.out.mkdir(parents=True, exist_ok=True)  # fail before the simulation, not after
-    if scenarios[0].batch_index is not None:
-        return _simulate_batch(scenarios, args)
-    scenario = scenarios[0]
-    from debrisjax._export_cache import cached_solves
+    with FigureProcess() if not args.no_plots else contextlib.nullcontext() as figures:
+        scenarios = load_scenarios(args.config)
+        args.out.mkdir(parents=True, exist_ok=True)  # fail before the simulation, not after
+        if scenarios[0].batch_index is not None:
+            return _simulate_batch(scenarios, args, figures)
+        scenario = scenarios[0]
+        from debrisjax._export_cache import cached_solves
 
-    with cached_solves():  # the traced solve from disk on warm starts (jax.export)
-        flight = scenario.simulate()
-    summary = summary_dict(flight, scenario)
-    paths = [
-        write_summary_json(args.out / "summary.json", flight, scenario),
-        write_trajectory_csv(args.out / "trajectory.csv", flight.trajectory),
-    ]
-    if not args.no_plots:
-        paths += _plots(scenario, flight, args.out)
+        with cached_solves():  # the traced solve from disk on warm starts (jax.export)
+            flight = scenario.simulate()
+        summary = summary_dict(flight, scenario)
+        paths = [
+            write_summary_json(args.out / "summary.json", flight, scenario),
+            write_trajectory_csv(args.out / "trajectory.csv", flight.trajectory),
+        ]
+        if figures is not None:
+            paths += figures.write("flight", _plot_columns(scenario, flight), args.out)
     if args.animate:
         from debrisjax.plotting import animate_flight
 
@@ -190,11 +212,11 @@ def _simulate(args) -> int:
     return 0
 
 
-def _plots(scenario, flight, out_dir) -> list:
-    """`plot_flight` with the exact time derivatives of alpha (orders 1-3) and gamma."""
+def _plot_columns(scenario, flight) -> dict:
+    """The columns of `plot_flight`: the trajectory and the exact time derivatives of alpha
+    (orders 1-3) and gamma."""
     from debrisjax import _export_cache
     from debrisjax._derivatives import trajectory_derivatives
-    from debrisjax.plotting import plot_flight
 
     derivatives = _export_cache.call(
         trajectory_derivatives,
@@ -203,20 +225,19 @@ def _plots(scenario, flight, out_dir) -> list:
         scenario.environment(),
         flight.trajectory,
     )
-    return plot_flight(flight.trajectory, out_dir, derivatives)
+    return flight.trajectory.columns(derivatives)
 
 
-def _simulate_batch(scenarios, args) -> int:
-    """A [[body]] config: all bodies vmapped, per-body files, summary.csv, overlaid plots."""
+def _simulate_batch(scenarios, args, figures) -> int:
+    """A [[body]] config: all bodies vmapped, per-body files, summary.csv, overlaid plots
+    (by `figures`, a `FigureProcess`, unless it is None)."""
     from debrisjax.io import simulate_scenarios, write_batch_results
 
     flights = simulate_scenarios(scenarios)
     paths, summaries = write_batch_results(args.out, scenarios, flights)
-    if not args.no_plots:
-        from debrisjax.plotting import plot_overlay
-
-        trajectories = [flight.trajectory for flight in flights]
-        paths += plot_overlay(trajectories, [s.name for s in scenarios], args.out)
+    if figures is not None:
+        columns = [flight.trajectory.columns() for flight in flights]
+        paths += figures.write("overlay", columns, [s.name for s in scenarios], args.out)
     if args.animate:
         from debrisjax.io import file_stem
         from debrisjax.plotting import animate_flight

@@ -85,17 +85,19 @@ def _time_histories_figure(c: dict) -> Figure:
     return figure
 
 
-def plot_flight(trajectory, out_dir, derivatives: dict | None = None) -> list[pathlib.Path]:
-    """Write `trajectory.png` and `time_histories.png` for one (unbatched) `Trajectory` into
-    `out_dir` (created if needed); returns their paths. `derivatives`: arrays of
-    `debrisjax.trajectory_derivatives` (alpha', alpha'', alpha''', gamma') to plot as well."""
+def write_flight_figures(columns: dict, out_dir) -> list[pathlib.Path]:
+    """Write `trajectory.png` and `time_histories.png` of `Trajectory.columns` into `out_dir`
+    (created if needed); returns their paths. Needs NumPy and matplotlib only, not JAX."""
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    columns = trajectory.columns()
-    keep = np.asarray(trajectory.valid)
-    for name, values in (derivatives or {}).items():
-        columns[name] = np.asarray(values)[keep]
     return [
         save_png(_trajectory_figure(columns), out_dir / "trajectory.png"),
         save_png(_time_histories_figure(columns), out_dir / "time_histories.png"),
     ]
+
+
+def plot_flight(trajectory, out_dir, derivatives: dict | None = None) -> list[pathlib.Path]:
+    """Write `trajectory.png` and `time_histories.png` for one (unbatched) `Trajectory` into
+    `out_dir` (created if needed); returns their paths. `derivatives`: arrays of
+    `debrisjax.trajectory_derivatives` (alpha', alpha'', alpha''', gamma') to plot as well."""
+    return write_flight_figures(trajectory.columns(derivatives), out_dir)

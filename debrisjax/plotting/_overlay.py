@@ -44,17 +44,23 @@ def _histories_figure(columns: list[dict], labels: list[str]) -> Figure:
     return figure
 
 
-def plot_overlay(trajectories, labels, out_dir) -> list[pathlib.Path]:
+def write_overlay_figures(columns: list[dict], labels, out_dir) -> list[pathlib.Path]:
     """Write `trajectories.png` (z over x) and `time_histories.png` (alpha, gamma, V over t)
-    with one line per (unbatched) `Trajectory`, labelled by `labels`; returns the paths."""
+    with one line per `Trajectory.columns` of `columns`, labelled by `labels`, into `out_dir`
+    (created if needed); returns the paths. Needs NumPy and matplotlib only, not JAX."""
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    columns = [trajectory.columns() for trajectory in trajectories]
     labels = list(labels)
     return [
         save_png(_trajectories_figure(columns, labels), out_dir / "trajectories.png"),
         save_png(_histories_figure(columns, labels), out_dir / "time_histories.png"),
     ]
+
+
+def plot_overlay(trajectories, labels, out_dir) -> list[pathlib.Path]:
+    """Write `trajectories.png` (z over x) and `time_histories.png` (alpha, gamma, V over t)
+    with one line per (unbatched) `Trajectory`, labelled by `labels`; returns the paths."""
+    return write_overlay_figures([t.columns() for t in trajectories], labels, out_dir)
 
 
 def plot_sweep(values, metrics: dict, param: str, unit: str, out_dir) -> pathlib.Path:
