@@ -8,7 +8,8 @@ import sys
 
 import pytest
 
-from debrisjax.cli._figure_process import FigureProcess, child_program
+from debrisjax.cli import main
+from debrisjax.cli._figure_process import FigureError, FigureProcess, child_program
 from debrisjax.io import load_scenario
 from debrisjax.plotting._flight import write_flight_figures
 from debrisjax.plotting._overlay import write_overlay_figures
@@ -53,8 +54,22 @@ def test_an_os_error_of_the_child_is_raised_as_itself(columns, tmp_path):
 
 def test_other_failures_carry_the_childs_traceback(columns, tmp_path):
     without_x = {name: values for name, values in columns.items() if name != "x"}
-    with FigureProcess() as figures, pytest.raises(RuntimeError, match="KeyError: 'x'"):
+    with FigureProcess() as figures, pytest.raises(FigureError, match="^KeyError: 'x'$") as caught:
         figures.write("flight", without_x, tmp_path)
+    assert "Traceback" in caught.value.details and "_trajectory_figure" in caught.value.details
+
+
+def test_the_cli_reports_a_figure_failure_in_one_line(tmp_path, monkeypatch, capsys):
+    """The summary and the CSV are written; the figures' failure is an `error:` line, exit 2."""
+
+    def failing(self, name, *arguments):
+        raise FigureError("KeyError: 'x'", "Traceback (most recent call last): ...")
+
+    monkeypatch.setattr(FigureProcess, "write", failing)
+    assert main(["simulate", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.splitlines()[-1].startswith("error: the figures were not drawn: KeyError: 'x'")
+    assert (tmp_path / "summary.json").exists() and (tmp_path / "trajectory.csv").exists()
 
 
 def test_leaving_the_block_early_stops_the_child():

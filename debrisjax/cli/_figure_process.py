@@ -60,13 +60,22 @@ def serve() -> None:
     os._exit(0)  # the parent waits for the end of the answer; matplotlib's tear-down is 0.1 s
 
 
+class FigureError(RuntimeError):
+    """The figure process failed other than by an `OSError`: `str()` is the child's last
+    traceback line, `details` the whole traceback (or how the process ended)."""
+
+    def __init__(self, message: str, details: str):
+        super().__init__(message)
+        self.details = details
+
+
 class FigureProcess:
     """`with FigureProcess() as figures: ...; paths = figures.write("flight", columns, out)`.
 
     Starts the child on entry. `write(name, *arguments)` sends it the arguments of one writer
     of `_WRITERS` (e.g. `Trajectory.columns` and the output folder) and waits for the paths
     it wrote; one `write` per process. An `OSError` of the child (e.g. a folder that cannot
-    be written) is raised here as the same `OSError`; any other failure as a `RuntimeError`
+    be written) is raised here as the same `OSError`; any other failure as a `FigureError`
     holding the child's traceback. Leaving the block early stops the child.
     """
 
@@ -86,15 +95,15 @@ class FigureProcess:
             return _writer(name)(*arguments)
         answer, _ = self._child.communicate(pickle.dumps((name, arguments)))
         if not answer:
-            raise RuntimeError(f"the figure process ended with code {self._child.returncode}")
+            ended = f"the figure process ended with code {self._child.returncode}"
+            raise FigureError(ended, ended)
         answer = pickle.loads(answer)
         if "paths" in answer:
             return [pathlib.Path(path) for path in answer["paths"]]
         if answer.get("errno") is not None:  # e.g. PermissionError, rebuilt from its errno
             raise OSError(answer["errno"], answer["strerror"], answer["filename"])
-        raise RuntimeError(
-            f"drawing the figures failed in the figure process:\n{answer['traceback']}"
-        )
+        text = answer["traceback"]
+        raise FigureError(text.strip().splitlines()[-1], text)
 
     def __exit__(self, *exc_info) -> None:
         if self._child is not None and self._child.poll() is None:

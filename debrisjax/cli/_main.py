@@ -20,7 +20,7 @@ import tomllib  # noqa: E402
 import typing  # noqa: E402
 import warnings  # noqa: E402
 
-from ._figure_process import FigureProcess  # noqa: E402
+from ._figure_process import FigureError, FigureProcess  # noqa: E402
 
 _EXTRA_COMMANDS = []
 """Functions `register(subparsers)` of the commands defined in their own modules; each adds its
@@ -131,6 +131,9 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(str(exc))
     except (FileNotFoundError, tomllib.TOMLDecodeError, ValueError) as exc:
         return _fail(str(exc))
+    except FigureError as exc:  # the other results are written by then
+        print(exc.details, file=sys.stderr)
+        return _fail(f"the figures were not drawn: {exc} (the figure process's report is above)")
     except BrokenPipeError:  # e.g. `debrisjax validate x.toml | head`
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
