@@ -90,37 +90,40 @@ def main():
     args = parser.parse_args()
     print(machine_info())
     rows = []
-    sizes = [1, 100] if args.quick else [1, 1000]
+    sizes = [1, 16, 100] if args.quick else [1, 16, 100, 1000]
+    forward = diffrax.ForwardMode()
+    reverse = diffrax.RecursiveCheckpointAdjoint()
     for n in sizes:
         rates = jnp.asarray(samples(CASE, n)[2])
+        # One forward solve per size, timed before and after the Jacobians (best of both):
+        # single timings of the same program varied by 30 % on this machine.
+        params = jnp.tile(jnp.asarray(NOMINAL), (n, 1))
+        solve = jax.jit(jax.vmap(lambda p, r: metrics(p, r, reverse, len(NAMES))))
+        solve_s = [timed(solve, (params, rates), REPEATS)[1]]
+        size_rows = []
         for n_params in (2, 10):
             params = jnp.tile(jnp.asarray(NOMINAL[:n_params]), (n, 1))
-            forward = diffrax.ForwardMode()
-            reverse = diffrax.RecursiveCheckpointAdjoint()
-            base = jax.vmap(lambda p, r: metrics(p, r, reverse, n_params))  # noqa: B023
             jac_fwd = jax.vmap(jax.jacfwd(lambda p, r: metrics(p, r, forward, n_params)))  # noqa: B023
             jac_rev = jax.vmap(jax.jacrev(lambda p, r: metrics(p, r, reverse, n_params)))  # noqa: B023
-            _, solve_s = timed(jax.jit(base), (params, rates), REPEATS)
             for mode, function in (("forward", jac_fwd), ("reverse", jac_rev)):
                 compile_s, run_s = timed(jax.jit(function), (params, rates), REPEATS)
-                row = dict(
-                    n=n,
-                    n_params=n_params,
-                    mode=mode,
-                    compile_s=compile_s,
-                    run_s=run_s,
-                    forward_solve_s=solve_s,
-                    ratio=run_s / solve_s,
-                )
-                rows.append(row)
-                print(
-                    f"N={n:5d} params={n_params:2d} {mode:8s} jacobian {run_s:8.3f} s"
-                    f"  forward solve {solve_s:8.3f} s  ratio {run_s / solve_s:5.2f}"
-                    f"  (compile {compile_s:.1f} s)"
+                size_rows.append(
+                    dict(n=n, n_params=n_params, mode=mode, compile_s=compile_s, run_s=run_s)
                 )
             fd_s = scipy_fd_seconds(float(rates[0]), n_params)
             print(f"        scipy DOP853 central differences, one fragment: {fd_s:.3f} s")
             rows.append(dict(n=1, n_params=n_params, mode="scipy central FD", run_s=fd_s))
+        params = jnp.tile(jnp.asarray(NOMINAL), (n, 1))
+        solve_s.append(timed(solve, (params, rates), REPEATS)[1])
+        for row in size_rows:
+            row.update(forward_solve_s=min(solve_s), ratio=row["run_s"] / min(solve_s))
+            print(
+                f"N={n:5d} params={row['n_params']:2d} {row['mode']:8s} jacobian"
+                f" {row['run_s']:8.3f} s ({1e3 * row['run_s'] / n:6.2f} ms per fragment)"
+                f"  forward solve {min(solve_s):8.4f} s (of {solve_s[0]:.4f}, {solve_s[1]:.4f})"
+                f"  ratio {row['ratio']:5.2f}  (compile {row['compile_s']:.1f} s)"
+            )
+        rows += size_rows
     print("wrote", write_result("gradients_quick" if args.quick else "gradients", {"rows": rows}))
 
 
