@@ -41,9 +41,10 @@ def child_program(then: str = "from debrisjax.cli._figure_process import serve; 
 
 
 def serve() -> None:
-    """The child: import the figure writers, read `(writer name, arguments)` from stdin, run
-    it, and answer on stdout with a dict: the `paths` written, or the failure's `traceback`
-    (and `errno`, `strerror`, `filename` of an `OSError`)."""
+    """The child: import the figure writers (before reading: matplotlib is imported while
+    the parent computes), read `(writer name, arguments)` from stdin, run it, and answer on
+    stdout with a dict: the `paths` written, or the failure's `traceback` (and `errno`,
+    `strerror`, `filename` of an `OSError`)."""
     import traceback
 
     answers, sys.stdout = sys.stdout.buffer, sys.stderr  # stray prints cannot spoil the answer

@@ -153,7 +153,7 @@ def console_main() -> typing.NoReturn:
     with contextlib.suppress(BrokenPipeError):  # e.g. `debrisjax validate x.toml | head`
         sys.stdout.flush()
         sys.stderr.flush()
-    atexit._run_exitfuncs()
+    atexit._run_exitfuncs()  # CPython's own exit step (no public name), before os._exit
     os._exit(code)
 
 
