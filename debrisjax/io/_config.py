@@ -275,10 +275,10 @@ def _read_site(reader: Reader, data) -> dict:
     return site
 
 
-def read_simulation(reader: Reader, data) -> dict:
-    """[simulation] -> its resolved table."""
-    t = reader.table(data, "simulation", SIMULATION_KEYS)
-    p = "simulation"
+def read_simulation(reader: Reader, data, where: str = "simulation") -> dict:
+    """[simulation] -> its resolved table; errors name the keys under `where`."""
+    t = reader.table(data, where, SIMULATION_KEYS)
+    p = where
     sim = {
         "model": reader.choice(t, p, "model", tuple(MODELS), "planar"),
         **_read_branch(reader, t),
@@ -294,14 +294,11 @@ def read_simulation(reader: Reader, data) -> dict:
     for key, high in [("rtol", 1.0), ("atol", float("inf"))]:
         if not 0.0 < sim[key] <= high:
             raise ConfigError(
-                f"simulation.{key} = {sim[key]!r}: must be in (0, {high:g}]",
-                key=f"simulation.{key}",
+                f"{p}.{key} = {sim[key]!r}: must be in (0, {high:g}]", key=f"{p}.{key}"
             )
     for key in ("max_time", "output_step"):
         if sim[key] <= 0.0:
-            raise ConfigError(
-                f"simulation.{key} = {sim[key]!r} s: must be positive", key=f"simulation.{key}"
-            )
+            raise ConfigError(f"{p}.{key} = {sim[key]!r} s: must be positive", key=f"{p}.{key}")
     if sim["max_time"] / sim["output_step"] + 1 > MAX_OUTPUT_SAMPLES:
         raise ConfigError(
             f"simulation.output_step = {sim['output_step']!r} s: gives more than "

@@ -23,12 +23,11 @@ failure time (one solver per class).
 """
 
 import dataclasses
-import math
 import zlib
 
-from .._solvers import SOLVERS
 from ..distributions import LogNormal, TruncatedNormal, Uniform
 from ..io import ConfigError, Scenario, scenario_from_dict
+from ..io._config import read_simulation
 from ..io._schema import Reader
 from ._breakup import Breakup, Fixed, Maxwell
 
@@ -115,21 +114,11 @@ def read_delta_v(reader: Reader, spec, where: str) -> tuple[Breakup, dict]:
 
 
 def read_class_simulation(reader: Reader, table: dict, where: str) -> dict:
-    """The `CLASS_SIMULATION_KEYS` given in a [[fragment]] table, checked as in [simulation]."""
-    out = {}
-    if "solver" in table:
-        out["solver"] = reader.choice(table, where, "solver", (*SOLVERS, "auto"))
-    for key, high in (("rtol", 1.0), ("atol", math.inf)):
-        if key in table:
-            out[key] = reader.quantity(table, where, key, "dimensionless")
-            if not 0.0 < out[key] <= high:
-                raise ConfigError(
-                    f"{where}.{key} = {table[key]!r}: must be in (0, {high:g}]",
-                    key=f"{where}.{key}",
-                )
-    if "max_steps" in table:
-        out["max_steps"] = reader.integer(table, where, "max_steps", 0)
-    return out
+    """The `CLASS_SIMULATION_KEYS` given in a [[fragment]] table, checked as in [simulation]
+    (`io._config.read_simulation`), errors named under `where`."""
+    given = {key: table[key] for key in CLASS_SIMULATION_KEYS if key in table}
+    checked = read_simulation(reader, given, where)
+    return {key: checked[key] for key in given}
 
 
 def read_fragment(
