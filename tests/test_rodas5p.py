@@ -116,6 +116,30 @@ def test_grad_under_vmap_against_central_differences():
         assert float(gradient) == pytest.approx(central, rel=1e-5)
 
 
+def test_reverse_mode_under_vmap_with_a_finished_element():
+    """A batch of a climbing and a descending release: the descending one skips the ascent
+    segment (it reaches its t1 at once) and takes steps of h = 0 while the other climbs.
+    Regression: 1/h there made its reverse-mode gradient NaN."""
+
+    def range_of(cd0, gamma, adjoint=diffrax.RecursiveCheckpointAdjoint()):
+        initial = dj.InitialConditions(0.0, 1000.0, 50.0, gamma, 1.0, 5.0)
+        body = stiff_fragment(cd0)
+        return dj.simulate(
+            body, initial, solver="rodas5p", rtol=1e-8, atol=1e-8, adjoint=adjoint
+        ).impact.x
+
+    cd0s, gammas = jnp.asarray([0.8, 0.8]), jnp.asarray([0.3, -0.3])
+    reverse = jax.vmap(jax.grad(range_of))
+    forward = jax.vmap(jax.jacfwd(lambda c, g: range_of(c, g, diffrax.ForwardMode())))
+    gradients = np.asarray(reverse(cd0s, gammas))
+    assert np.all(np.isfinite(gradients))
+    np.testing.assert_allclose(gradients, np.asarray(forward(cd0s, gammas)), rtol=1e-8)
+    eps = 1e-4
+    for gamma, gradient in zip(gammas, gradients, strict=True):
+        central = (range_of(0.8 + eps, gamma) - range_of(0.8 - eps, gamma)) / (2 * eps)
+        assert gradient == pytest.approx(float(central), rel=1e-5)
+
+
 def test_config_accepts_rodas5p():
     data = tomllib.loads(dj.io.default_config_path().read_text())
     data["simulation"]["solver"] = "rodas5p"

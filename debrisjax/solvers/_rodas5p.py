@@ -192,6 +192,11 @@ class Rodas5P(diffrax.AbstractAdaptiveSolver):
     def step(self, terms, t0, t1, y0, args, solver_state, made_jump):
         del solver_state, made_jump  # f(t0, y0) is recomputed with the Jacobian every step
         h = t1 - t0
+        # Under vmap, an element that has reached its t1 keeps taking steps of h = 0 while the
+        # others go on (and those steps are discarded). 1/h = inf there would make reverse-mode
+        # cotangents inf * 0 = NaN, so 1/h is taken as 0: every k_i is 0 anyway (h gamma = 0).
+        finished = h == 0
+        inverse_h = jnp.where(finished, 0.0, 1.0 / jnp.where(finished, 1.0, h))
         flat_y0, unravel = ravel_pytree(y0)
 
         def f(t, flat_y):
@@ -214,7 +219,7 @@ class Rodas5P(diffrax.AbstractAdaptiveSolver):
             if i < len(_D):
                 rhs = rhs + (h * _D[i]) * time_derivative
             for c, k in zip(_C[i], ks, strict=True):
-                rhs = rhs + (c / h) * k
+                rhs = rhs + (c * inverse_h) * k
             return hg * lu_solve(factors, rhs)
 
         ks = [stage(f0, 0, [])]
