@@ -57,6 +57,9 @@ NOMINAL = np.array(
     ]
 )
 
+ENVIRONMENT = Environment(dj.USSA76(), dj.ConstantWind(0.0))
+"""That of `dj.simulate`'s defaults, for the right-hand-side and loop probes."""
+
 
 def case(params, rate, n_params):
     """(body, initial conditions) of one fall; `params` holds the first `n_params` of NAMES."""
@@ -85,7 +88,7 @@ def right_hand_side_ns(params, rates, repeats=2000):
     f with its 10 parameter tangents (`jax.linearize`, as forward mode evaluates it) and f with
     3 cotangents (`jax.vjp`, as reverse mode does), each in a compiled loop of `repeats`
     evaluations."""
-    model, env = PlanarModel(), Environment(dj.USSA76(), dj.ConstantWind(0.0))
+    model, env = PlanarModel(), ENVIRONMENT
 
     def f(y, p, rate):
         return model.vector_field(0.0, y, case(p, rate, len(NAMES))[0], env)
@@ -121,7 +124,7 @@ def carried_floats_ratio(params, rates, extra=60):
     tangents of the 6-float state) with a trivial right-hand side (z' = -1e-3 z), over the time
     without them: one descent to the ground event with simulate's controller, tolerances and
     root finder, the step size controlled by the 6 physical floats alone (the same steps)."""
-    model, env = PlanarModel(), Environment(dj.USSA76(), dj.ConstantWind(0.0))
+    model, env = PlanarModel(), ENVIRONMENT
 
     def fall(p, rate, width):
         body, initial = case(p, rate, len(NAMES))
