@@ -60,8 +60,10 @@ def _run(args) -> int:
     if args.workers is None and args.scheduler is None:
         use_every_core()  # before JAX's first computation; Dask workers use one core each
     from debrisjax.io import load_scenario
+    from debrisjax.io._writers import writable_folder
 
     scenario = load_scenario(args.config)
+    writable_folder(args.out)  # fail before the simulation, not after
     summary = run_footprint(
         scenario,
         args.samples,

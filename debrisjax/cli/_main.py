@@ -171,10 +171,11 @@ def _validate(args) -> int:
 
 def _simulate(args) -> int:
     from debrisjax.io import load_scenarios, summary_dict, write_summary_json, write_trajectory_csv
+    from debrisjax.io._writers import writable_folder
 
     with FigureProcess() if not args.no_plots else contextlib.nullcontext() as figures:
         scenarios = load_scenarios(args.config)
-        args.out.mkdir(parents=True, exist_ok=True)  # fail before the simulation, not after
+        writable_folder(args.out)  # fail before the simulation, not after
         if scenarios[0].batch_index is not None:
             return _simulate_batch(scenarios, args, figures)
         scenario = scenarios[0]

@@ -34,6 +34,7 @@ def _run(args) -> int:
     from tqdm import tqdm
 
     from debrisjax.io import ConfigError
+    from debrisjax.io._writers import writable_folder
     from debrisjax.safety import (
         expected_casualties,
         load_safety_config,
@@ -47,7 +48,7 @@ def _run(args) -> int:
     if args.seed is not None and args.seed < 0:
         raise ConfigError(f"--seed {args.seed}: must be an integer >= 0")
     config = load_safety_config(args.config)
-    args.out.mkdir(parents=True, exist_ok=True)  # fail before the simulation, not after
+    writable_folder(args.out)  # fail before the simulation, not after
     samples = config.samples if args.samples is None else args.samples
     total = samples * len(config.fragments) * len(config.failure_times)
     with tqdm(total=total, unit="fragment", desc="safety area", file=sys.stderr) as bar:

@@ -106,7 +106,7 @@ def _run(args) -> int:
     from debrisjax import sensitivity as ds
     from debrisjax._status import status_label
     from debrisjax.io._parameters import check_parameter_keys
-    from debrisjax.io._writers import write_summary_csv
+    from debrisjax.io._writers import writable_folder, write_summary_csv
 
     scenario = _scenario(args.config)
     metrics = ds.check_metrics(_names(args.metrics, "--metrics") or ds.DEFAULT_METRICS, "--metrics")
@@ -114,7 +114,7 @@ def _run(args) -> int:
     if params is not None:
         check_parameter_keys(scenario, params, "--params")
     _check_options(args, scenario, metrics)
-    args.out.mkdir(parents=True, exist_ok=True)
+    writable_folder(args.out)  # fail before the solves, not after
 
     s = ds.jacobian(scenario, params, metrics, mode=args.mode)
     check = ds.check_smoothness(scenario, s, rel_step=args.fd_step)

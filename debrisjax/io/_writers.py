@@ -4,8 +4,10 @@ Every file is written atomically: to a temporary file in the same folder, then `
 so a reader never sees half a file.
 """
 
+import contextlib
 import csv
 import io
+import itertools
 import json
 import math
 import os
@@ -13,10 +15,12 @@ import pathlib
 import re
 import tempfile
 import warnings
+from collections.abc import Iterable
 
 import numpy as np
 
 from .._results import TRAJECTORY_UNITS, Flight, Trajectory, impact_summary
+from ._errors import ConfigError
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
@@ -24,20 +28,52 @@ FILE_MODE = 0o666 & ~_UMASK
 """Permissions of written files: those of a plain `open` (mkstemp alone would give 0o600)."""
 
 
-def atomic_write(path, data: str | bytes) -> pathlib.Path:
-    """Write `data` to `path` (creating its folder) via a temporary file and `os.replace`."""
+TEMP_PREFIX = ".debrisjax-partial."
+"""Prefix of every temporary file `atomic_open` creates: the only files debrisjax removes
+without having listed them (one left by a kill during a write)."""
+
+
+@contextlib.contextmanager
+def atomic_open(path, mode: str = "w"):
+    """A file object (`mode` "w" text, "wb" bytes) on a temporary file beside `path`, moved to
+    `path` with `os.replace` when the block ends without error and removed otherwise, so that
+    a reader never sees half a file. Creates the folder of `path` if needed."""
     path = pathlib.Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f"{TEMP_PREFIX}{path.name}.", suffix=".tmp")
     try:
         os.chmod(tmp, FILE_MODE)
-        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8"})) as f:
-            f.write(data)
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as f:
+            yield f
         os.replace(tmp, path)
     except BaseException:
         pathlib.Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def atomic_write(path, data: str | bytes) -> pathlib.Path:
+    """Write `data` to `path` (creating its folder) with `atomic_open`."""
+    with atomic_open(path, "wb" if isinstance(data, bytes) else "w") as f:
+        f.write(data)
+    return pathlib.Path(path)
+
+
+def writable_folder(path, option: str = "--out") -> pathlib.Path:
+    """Create folder `path` if needed and check that files can be made in it, by creating and
+    removing a probe file (the permission bits alone say nothing for root or on a read-only
+    mount). Raises `ConfigError` naming `option` before any work whose results would be lost."""
+    path = pathlib.Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=path, prefix=f"{TEMP_PREFIX}probe.", suffix=".tmp")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        reason = exc.strerror or type(exc).__name__
+        raise ConfigError(
+            f"{option} {path}: cannot write results there ({reason}); choose a writable folder",
+            key=option,
+        ) from None
     return path
 
 
@@ -104,16 +140,19 @@ def write_trajectory_csv(path, trajectory: Trajectory) -> pathlib.Path:
     return atomic_write(path, buffer.getvalue())
 
 
-def write_summary_csv(path, rows: list[dict]) -> pathlib.Path:
+def write_summary_csv(path, rows: Iterable[dict]) -> pathlib.Path:
     """Write one CSV row per dict of `rows` (the keys of the first row as the header; nested
-    values such as `config` left out), e.g. the `summary_dict`s of a batch."""
-    columns = [key for key, value in rows[0].items() if not isinstance(value, dict | list)]
-    buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, columns, extrasaction="ignore", lineterminator="\n")
-    writer.writeheader()
-    for row in rows:
-        writer.writerow({key: _csv_value(row.get(key)) for key in columns})
-    return atomic_write(path, buffer.getvalue())
+    values such as `config` left out), e.g. the `summary_dict`s of a batch. `rows` may be a
+    generator: each row is written as it comes (the file appears, atomically, at the end)."""
+    rows = iter(rows)
+    first = next(rows)
+    columns = [key for key, value in first.items() if not isinstance(value, dict | list)]
+    with atomic_open(path) as f:
+        writer = csv.DictWriter(f, columns, extrasaction="ignore", lineterminator="\n")
+        writer.writeheader()
+        for row in itertools.chain([first], rows):
+            writer.writerow({key: _csv_value(row.get(key)) for key in columns})
+    return pathlib.Path(path)
 
 
 def _csv_value(value):

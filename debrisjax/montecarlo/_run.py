@@ -9,7 +9,7 @@ import warnings
 from tqdm.auto import tqdm
 
 from ..io import ConfigError
-from ..io._writers import atomic_write
+from ..io._writers import atomic_write, writable_folder
 from ._chunk import ChunkJob, output_columns
 from ._engine import DEFAULT_LANES
 from ._store import SampleStore, read_samples, run_identity, samples_table
@@ -62,8 +62,7 @@ def run_footprint(
             '(e.g. "body.aero.CD0" = { dist = "normal", std = 0.05 })',
             key="dispersion",
         )
-    out = pathlib.Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = writable_folder(out, "out")
     identity = run_identity(scenario, seed, samples, chunk, lanes)
     store = SampleStore(out, identity, resume=resume)
     for index, reason in store.dropped:

@@ -26,7 +26,7 @@ import pyarrow.parquet as pq
 
 from ..io import ConfigError
 from ..io._schema import flatten
-from ..io._writers import atomic_write
+from ..io._writers import TEMP_PREFIX, atomic_write
 
 MANIFEST = "manifest.json"
 TABLE = "samples"
@@ -82,8 +82,11 @@ class SampleStore:
     Opening a folder that holds no manifest starts a new run. One that holds a manifest is
     refused unless `resume`; on resume the stored identity must equal `identity` (else a
     `ConfigError` lists every difference), and completed chunks whose file is missing or does
-    not match its hash are dropped, to be recomputed (listed in `self.dropped`). Chunk files
-    the manifest does not list are removed, so the folder always holds exactly the table.
+    not match its hash are dropped, to be recomputed (listed in `self.dropped`). A folder
+    whose `samples/` holds chunk files but no manifest is refused (they are not this run's).
+    The store removes no file of the user's: only its own temporary files (`TEMP_PREFIX`) of
+    a killed write; a chunk file written before a kill but not yet listed is overwritten when
+    its chunk is recomputed.
     """
 
     def __init__(self, out, identity: dict, *, resume: bool):
@@ -114,13 +117,14 @@ class SampleStore:
                     self.dropped.append((entry["index"], problem))
                 else:
                     self.chunks[entry["index"]] = entry
+        else:
+            _refuse_unlisted_chunks(self.folder)
         self.folder.mkdir(parents=True, exist_ok=True)
-        listed = {entry["file"] for entry in self.chunks.values()}
-        for stale in [*self.folder.glob(".*.tmp"), *self.out.glob(".*.tmp")]:
-            stale.unlink()  # left by a kill during a write
-        for orphan in self.folder.glob("chunk-*.parquet"):
-            if orphan.name not in listed:  # written, but killed before the manifest was
-                orphan.unlink()
+        for stale in [
+            *self.folder.glob(f"{TEMP_PREFIX}chunk-*.parquet.*.tmp"),
+            *self.out.glob(f"{TEMP_PREFIX}{MANIFEST}.*.tmp"),
+        ]:
+            stale.unlink()  # left by a kill during one of this store's writes
         self._write_manifest()
 
     def pending(self, count: int) -> list[int]:
@@ -208,6 +212,18 @@ def identity_differences(stored: dict, current: dict) -> list[str]:
         if old != new:
             out.append(f"{key}: stored {old!r}, now {new!r}")
     return out
+
+
+def _refuse_unlisted_chunks(folder: pathlib.Path) -> None:
+    """`ConfigError` if `folder` holds chunk files: a run always writes its manifest before its
+    first chunk, so these belong to no run this folder can continue."""
+    found = sorted(folder.glob("chunk-*.parquet")) if folder.is_dir() else []
+    if found:
+        raise ConfigError(
+            f"{folder} holds {len(found)} chunk files (first {found[0].name}) but "
+            f"{folder.parent / MANIFEST} is missing: they belong to no run that can be resumed; "
+            "move them away or choose another output folder (nothing was deleted)"
+        )
 
 
 def _check_file(path: pathlib.Path, sha256: str) -> str:
