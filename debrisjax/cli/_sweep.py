@@ -1,7 +1,13 @@
 """`debrisjax sweep CONFIG --param KEY --values V1,V2,... | --range A:B:N`: one run per value."""
 
+import collections
 import copy
 import pathlib
+
+import numpy as np
+
+TRAJECTORY_CHUNK = 256
+"""Values whose trajectories `--all-trajectories` solves and writes per step."""
 
 
 def register(commands) -> None:
@@ -25,7 +31,17 @@ def register(commands) -> None:
         metavar="DIR",
         help="output folder (default: %(default)s)",
     )
-    parser.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
+    parser.add_argument(
+        "--no-plots",
+        action="store_true",
+        help="do not write the PNG figures (otherwise: the trajectories of at most "
+        "10 values evenly spaced over the sweep, and the metrics of every value)",
+    )
+    parser.add_argument(
+        "--all-trajectories",
+        action="store_true",
+        help="also write the trajectory of every value: DIR/trajectories/trajectory_<index>.csv",
+    )
     parser.set_defaults(run=_run)
 
 
@@ -101,39 +117,114 @@ def _resolved_number(scenario, param: str) -> float:
 
 
 def _run(args) -> int:
-    from debrisjax import impact_summary
-    from debrisjax.io import simulate_scenarios, write_summary_csv
+    from debrisjax.io._writers import writable_folder, write_summary_csv
+    from debrisjax.montecarlo import use_every_core
 
+    from . import _sweep_run
+
+    use_every_core()  # before JAX's first computation: the blocks run on every core
+    _check_memory(args)
     values = parse_values(args.values, args.range)
-    scenarios = sweep_scenarios(args.config, args.param, values)
-    args.out.mkdir(parents=True, exist_ok=True)
-    flights = simulate_scenarios(scenarios)
-    unit = scenarios[0].units.get(args.param, "")
+    writable_folder(args.out)  # fail before the simulation, not after
+    sweep = _sweep_run.plan_sweep(args.config, args.param, values)
+    unit = sweep.nominal.units.get(args.param, "")
     column = f"{args.param} [{unit}]" if unit else args.param
-    rows = [
-        {"value": str(value), column: _resolved_number(s, args.param), **impact_summary(f.impact)}
-        for value, s, f in zip(values, scenarios, flights, strict=True)
-    ]
-    paths = [write_summary_csv(args.out / "sweep.csv", rows)]
+    kept = _Kept(_sweep_run.plotted_indices(len(values)))
+    paths = [write_summary_csv(args.out / "sweep.csv", _rows(sweep, column, kept))]
+    times = np.concatenate(kept.metrics["impact time [s]"])
     if not args.no_plots:
-        from debrisjax.plotting import plot_overlay, plot_sweep
-
-        labels = [f"{args.param} = {value}" for value in values]
-        paths += plot_overlay([f.trajectory for f in flights], labels, args.out)
-        metrics = {
-            "impact range x [km]": [row["impact_x_m"] / 1e3 for row in rows],
-            "impact time [s]": [row["impact_time_s"] for row in rows],
-            "impact speed [m/s]": [row["impact_speed_mps"] for row in rows],
-        }
-        si = [row[column] for row in rows]
-        paths.append(plot_sweep(si, metrics, args.param, unit, args.out))
-    print(f"sweep of {args.param}: {len(rows)} runs")
-    for row in rows:
+        paths += _plots(sweep, unit, kept, times, args.out)
+    if args.all_trajectories:
+        paths.append(_write_all_trajectories(sweep, times, args.out / "trajectories"))
+    print(f"sweep of {args.param}: {len(values)} runs ({_counts(kept.statuses)})")
+    for index, row in kept.rows.items():
         print(
-            f"  {row['value']:>16}  {row['status']:<10} t {row['impact_time_s']:9.3f} s  "
+            f"  {str(values[index]):>16}  {row['status']:<10} t {row['impact_time_s']:9.3f} s  "
             f"x {row['impact_x_m'] / 1e3:9.4f} km  V {row['impact_speed_mps']:8.2f} m/s"
         )
+    if len(kept.rows) < len(values):
+        print(f"  ... and {len(values) - len(kept.rows)} more rows in sweep.csv")
     print("wrote:")
     for path in paths:
         print(f"  {path}")
-    return 0 if all(row["status"] == "impact" for row in rows) else 1
+    return 0 if set(kept.statuses) <= {"impact"} else 1
+
+
+def _check_memory(args) -> None:
+    """Refuse, before parsing the values, a sweep whose values alone cannot fit in memory."""
+    from . import _sweep_run
+    from ._memory import check_fits
+
+    if args.values is not None:
+        option, count = "--values", args.values.count(",") + 1
+    else:
+        last = args.range.rsplit(":", 1)[-1].strip()
+        option, count = "--range", int(last) if last.isdigit() else 0
+    needed = _sweep_run.BASE_BYTES + count * _sweep_run.BYTES_PER_VALUE
+    check_fits(f"a sweep of {count} values", needed, option, "split it into several sweeps")
+
+
+class _Kept:
+    """What a sweep keeps of each value once its row is written: the metrics of the figure,
+    the status counts, and the whole rows of the `shown` indices (printed and plotted)."""
+
+    def __init__(self, shown: list[int]):
+        self.shown = shown
+        self.rows: dict[int, dict] = {}
+        self.statuses: collections.Counter = collections.Counter()
+        self.metrics = {"impact range x [km]": [], "impact time [s]": [], "impact speed [m/s]": []}
+
+    def add(self, start: int, columns: dict, rows: list[dict]) -> None:
+        self.metrics["impact range x [km]"].append(np.asarray(columns["x"]) / 1e3)
+        self.metrics["impact time [s]"].append(np.asarray(columns["time"], dtype=float))
+        self.metrics["impact speed [m/s]"].append(np.asarray(columns["speed"], dtype=float))
+        self.statuses.update(row["status"] for row in rows)
+        for index in self.shown:
+            if start <= index < start + len(rows):
+                self.rows[index] = rows[index - start]
+
+
+def _rows(sweep, column: str, kept: _Kept):
+    """The rows of sweep.csv, solved one chunk of values at a time."""
+    from . import _sweep_run
+
+    for start, columns in _sweep_run.sweep_impacts(sweep):
+        rows = _sweep_run.impact_rows(columns)
+        kept.add(start, columns, rows)
+        for offset, row in enumerate(rows):
+            index = start + offset
+            yield {"value": str(sweep.values[index]), column: float(sweep.si[index]), **row}
+
+
+def _plots(sweep, unit: str, kept: _Kept, times, out) -> list[pathlib.Path]:
+    """trajectories.png and time_histories.png of the shown values, sweep_metrics.png of all."""
+    from debrisjax.plotting import plot_overlay, plot_sweep
+
+    from . import _sweep_run
+
+    scenarios = sweep.scenarios(kept.shown)
+    trajectories = list(_sweep_run.sized_trajectories(scenarios, times[kept.shown], held=True))
+    labels = [f"{sweep.param} = {sweep.values[i]}" for i in kept.shown]
+    paths = plot_overlay(trajectories, labels, out)
+    metrics = {label: np.concatenate(parts) for label, parts in kept.metrics.items()}
+    return [*paths, plot_sweep(sweep.si, metrics, sweep.param, unit, out)]
+
+
+def _write_all_trajectories(sweep, times, folder: pathlib.Path) -> pathlib.Path:
+    """trajectory_<index>.csv of every value into `folder`, one chunk of values at a time."""
+    from debrisjax.io import write_trajectory_csv
+
+    from . import _sweep_run
+
+    count = len(sweep.values)
+    for start in range(0, count, TRAJECTORY_CHUNK):
+        indices = list(range(start, min(start + TRAJECTORY_CHUNK, count)))
+        scenarios = sweep.scenarios(indices)
+        trajectories = _sweep_run.sized_trajectories(scenarios, times[indices])
+        for index, trajectory in zip(indices, trajectories, strict=True):
+            write_trajectory_csv(folder / f"trajectory_{index:06d}.csv", trajectory)
+    return folder
+
+
+def _counts(statuses) -> str:
+    return ", ".join(f"{label} {n}" for label, n in sorted(statuses.items()))

@@ -106,18 +106,27 @@ class ChunkSolver:
     persistent cache) and reused for every later call. Blocks are dealt round-robin to the
     host `devices` (default: every local device; see `use_every_core`) and run concurrently;
     every block is the same program of width `lanes`, so the results do not depend on the
-    number of devices."""
+    number of devices. `outputs` ({column: (unit, field of the `Impact`)}, default `OUTPUTS`)
+    chooses the columns."""
 
-    def __init__(self, scenario, names: tuple[str, ...], lanes: int = DEFAULT_LANES, devices=None):
+    def __init__(
+        self,
+        scenario,
+        names: tuple[str, ...],
+        lanes: int = DEFAULT_LANES,
+        devices=None,
+        outputs: dict = OUTPUTS,
+    ):
         if lanes < 1:
             raise ValueError(f"lanes = {lanes!r}: must be an integer >= 1")
         self.scenario, self.names, self.lanes = scenario, tuple(names), int(lanes)
         self.devices = tuple(jax.local_devices() if devices is None else devices)
+        self.outputs = dict(outputs)
         solver = fixed_solver(scenario)
 
         def one(values):
             impact = simulate_case(scenario, build_case(scenario, values), solver=solver).impact
-            return {column: field(impact) for column, (_, field) in OUTPUTS.items()}
+            return {column: field(impact) for column, (_, field) in self.outputs.items()}
 
         self._block = jax.jit(jax.vmap(one))
 
@@ -141,10 +150,10 @@ class ChunkSolver:
             # dispatched asynchronously: the devices run concurrently while the next is prepared
             blocks.append((stop - start, self._block(jax.device_put(padded, device))))
         if not blocks:
-            return {column: np.zeros(0) for column in OUTPUTS}
+            return {column: np.zeros(0) for column in self.outputs}
         return {
             column: np.concatenate([np.asarray(out[column])[:size] for size, out in blocks])
-            for column in OUTPUTS
+            for column in self.outputs
         }
 
 
