@@ -193,13 +193,18 @@ def test_validation_skipped_for_tracers():
 
 
 def _table(n, seed, start=None):
-    """A random non-uniform table: alpha_deg, CL, CD (> 0), CM."""
+    """A random non-uniform table covering the full circle (its gap across 360 deg no wider
+    than its largest spacing): alpha_deg, CL, CD (> 0, far enough from 0 that the spline stays
+    positive between sparse rows), CM."""
     rng = np.random.default_rng(seed)
     low = 0.0 if start is None else start + 2.5
-    alpha = np.sort(rng.choice(np.arange(low, 360.0, 2.5), size=n, replace=False))
-    if start is not None:
-        alpha[0] = start
-    return alpha, rng.normal(size=n), 0.1 + rng.random(n), rng.normal(size=n)
+    while True:
+        alpha = np.sort(rng.choice(np.arange(low, 360.0, 2.5), size=n, replace=False))
+        if start is not None:
+            alpha[0] = start
+        if alpha[0] + 360.0 - alpha[-1] <= np.max(np.diff(alpha)):
+            break
+    return alpha, rng.normal(size=n), 10.0 + rng.random(n), rng.normal(size=n)
 
 
 def _oracle(alpha_deg, *columns):
@@ -292,8 +297,8 @@ def test_tabulated_constructor_errors():
         TabulatedAero(alpha[[0, 1, 1, 3, 4, 5, 6, 7]], CL, CD, CM)
     with pytest.raises(ValueError, match=r"entry 3: CD = -1 is negative"):
         TabulatedAero(alpha, CL, np.where(np.arange(8) == 3, -1.0, CD), CM)
-    with pytest.raises(ValueError, match="at least 4"):
-        TabulatedAero(alpha[:3], CL[:3], CD[:3], CM[:3])
+    with pytest.raises(ValueError, match="3 angles on the circle .*at least 4"):
+        TabulatedAero([0.0, 120.0, 240.0], CL[:3], CD[:3], CM[:3])
 
 
 def _write(tmp_path, text, name="table.csv"):
@@ -337,16 +342,20 @@ _GOOD = ["0,0,0.1,0", "90,0.5,1.0,0.1", "180,0,0.1,0", "270,-0.5,1.0,-0.1"]
     ("text", "pattern"),
     [
         ("alpha_deg,CL,CD\n" + "\n".join(r[: r.rfind(",")] for r in _GOOD), r"column\(s\) CM"),
-        (_HEADER + "\n".join(_GOOD[:3]), r"3 rows; .*at least 4"),
+        (_HEADER + "0,0,1,0\n120,0,1,0\n240,0,1,0", r"3 angles on the circle.*at least 4"),
         (
             _HEADER + "\n".join([_GOOD[0], _GOOD[2], _GOOD[1], _GOOD[3]]),
             r"row 3 \(line 4\): alpha_deg = 90 .*strictly increasing",
         ),
-        (_HEADER + "\n".join([*_GOOD, "360,0,0.1,0"]), r"row 5 .*alpha_deg = 360 .*\[0, 360\)"),
+        (_HEADER + "\n".join([*_GOOD, "360,0,0.2,0"]), r"row 5 .*360 is the 0 deg row again"),
+        (_HEADER + "\n".join([*_GOOD, "370,0,0.1,0"]), r"row 5 .*alpha_deg = 370 .*\[0, 360\]"),
         (_HEADER + "\n".join(["-10,0,0.1,0", *_GOOD[1:]]), r"row 1 .*alpha_deg = -10 .*outside"),
         (_HEADER + "\n".join([_GOOD[0], "90,nan,1.0,0.1", *_GOOD[2:]]), r"row 2 .*CL = nan"),
         (_HEADER + "\n".join([*_GOOD[:3], "270,-0.5,-0.1,-0.1"]), r"row 4 .*CD = -0\.1 .*negative"),
-        (_HEADER + "\n".join([_GOOD[0], "90,abc,1.0,0.1", *_GOOD[2:]]), r"CL = 'abc' is not a num"),
+        (
+            _HEADER + "\n".join([_GOOD[0], "90,abc,1.0,0.1", *_GOOD[2:]]),
+            r"row 2 \(line 3\): CL \(fi",
+        ),
         (_HEADER + "\n".join([_GOOD[0], "90,0.5,1.0", *_GOOD[2:]]), r"row 2 \(line 3\) has 3 fi"),
         ("# only a comment\n", "no header row"),
     ],

@@ -10,7 +10,9 @@ Schema (a plain number is SI; a string carries units, e.g. "10 km", "30 deg"):
                   aero as [body.aero] after it, names distinct) sharing the other tables
     [body.aero]   model = "full_circle" (CD0, CL_alpha, CW, CM_alpha, CMq = 0)
                         | "linear" (CD0, CL_alpha, CM_alpha, CMq = 0)
-                        | "table" (table: CSV path relative to the config's folder, CMq = 0)
+                        | "table" (table: CSV path relative to the config's folder, covering
+                          0-360 deg; symmetry = "none" | "mirror": 0-180 deg of an axisymmetric
+                          body, CL and CM odd, CD even; CMq = 0)
                         | "constant" (CD)
                   CL_alpha, CM_alpha per radian (or with units: "0.035 /deg"); CM_alpha may be
                   left out when body.cp_cm_distance is given: CM_alpha = -CL_alpha d / l

@@ -11,12 +11,38 @@ from ._units import DIMENSIONS, allowed, parse_quantity
 REQUIRED = object()
 """Default marking a key that must be given."""
 
+MAX_INT = 2**31 - 1
+"""Largest integer setting (counts, step limits) a config may give."""
+MAX_DEPTH = 32
+"""Deepest nesting of tables and arrays in a config (the examples reach 7)."""
+
 _KEY_AT_START = re.compile(r"([A-Za-z_]\w*(?:\.\w+)+)\b")
 
 
 def join(path: str, key: str) -> str:
     """The key path of `key` inside the table at `path` ('' is the top level)."""
     return f"{path}.{key}" if path else key
+
+
+def check_depth(data, where: str) -> None:
+    """Raise `ConfigError` when tables and arrays in `data` nest deeper than `MAX_DEPTH`
+    (`where` names the file or object); the walk itself uses no recursion."""
+    stack = [(data, "", 0)]
+    while stack:
+        value, path, depth = stack.pop()
+        if isinstance(value, dict):
+            children = [(join(path, str(key)), item) for key, item in value.items()]
+        elif isinstance(value, list):
+            children = [(f"{path}[{index}]", item) for index, item in enumerate(value)]
+        else:
+            continue
+        if depth == MAX_DEPTH and children:
+            raise ConfigError(
+                f"{where}: {path or 'the top level'} holds tables or arrays nested more than "
+                f"{MAX_DEPTH} levels deep; a config needs at most a few",
+                key=path or None,
+            )
+        stack.extend((item, child, depth + 1) for child, item in children)
 
 
 def flatten(table: dict, prefix: str = ""):
@@ -118,12 +144,16 @@ class Reader:
             raise ConfigError(f"{full} = {table[key]!r}: expected a string", key=full)
         return table[key]
 
-    def integer(self, table: dict, path: str, key: str, default: int, low: int = 1) -> int:
-        """`table[key]`, an integer >= `low`, or `default`."""
+    def integer(
+        self, table: dict, path: str, key: str, default: int, low: int = 1, high: int = MAX_INT
+    ) -> int:
+        """`table[key]`, an integer in [`low`, `high`], or `default`."""
         full = join(path, key)
         value = table.get(key, default)
-        if isinstance(value, bool) or not isinstance(value, int) or value < low:
-            raise ConfigError(f"{full} = {value!r}: expected an integer >= {low}", key=full)
+        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+            huge = isinstance(value, int) and abs(value) > 10**30
+            shown = f"an integer of {value.bit_length()} bits" if huge else repr(value)
+            raise ConfigError(f"{full} = {shown}: expected an integer in [{low}, {high}]", key=full)
         return value
 
     def file(self, table: dict, path: str, key: str) -> pathlib.Path:
@@ -132,5 +162,12 @@ class Reader:
         raw = self.string(table, path, key)
         target = (self.base_dir / pathlib.Path(raw).expanduser()).resolve()
         if not target.is_file():
-            raise ConfigError(f"{full} = {raw!r}: file not found: {target}", key=full)
+            problem = (
+                "is a directory, not a file"
+                if target.is_dir()
+                else "is not a regular file (a device, pipe or socket)"
+                if target.exists()
+                else "file not found"
+            )
+            raise ConfigError(f"{full} = {raw!r}: {problem}: {target}", key=full)
         return target

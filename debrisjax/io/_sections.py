@@ -22,6 +22,7 @@ from .. import (
     ScaledAtmosphere,
     TabulatedAero,
 )
+from ..aero import SYMMETRIES
 from ._errors import ConfigError
 from ._schema import REQUIRED, Reader, core_errors
 
@@ -42,6 +43,8 @@ AERO_KEYS = {
     "table": ("table", "CMq"),
     "constant": ("CD",),
 }
+AERO_OPTIONS = {"table": ("symmetry",)}
+"""[body.aero] keys by model that choose a variant (strings, not parameters)."""
 _AERO_DIMENSIONS = {"CL_alpha": "per_angle", "CM_alpha": "per_angle"}
 INITIAL_KEYS = {
     "x": "length",
@@ -124,17 +127,10 @@ def read_aero(reader: Reader, data, cp_cm_distance, length):
         reader.table(data, path, ())  # raises: not a table
     model = reader.choice(data, path, "model", tuple(AERO_KEYS))
     keys = AERO_KEYS[model]
-    t = reader.table(data, path, ("model", *keys), context=f" for model '{model}'")
+    allowed = ("model", *keys, *AERO_OPTIONS.get(model, ()))
+    t = reader.table(data, path, allowed, context=f" for model '{model}'")
     if model == "table":
-        csv_path = reader.file(t, path, "table")
-        CMq = reader.quantity(t, path, "CMq", "dimensionless", 0.0)
-        try:
-            aero = TabulatedAero.from_csv(csv_path, CMq=CMq)
-        except ValueError as exc:
-            if str(exc).startswith(f"{path}.CMq"):
-                raise ConfigError(str(exc), key=f"{path}.CMq") from exc
-            raise ConfigError(f"{path}.table = {t['table']!r}: {exc}", key=f"{path}.table") from exc
-        return aero, {"model": model, "table": str(csv_path), "CMq": CMq}
+        return _read_table(reader, t, path)
     optional = {"CMq": 0.0, "CM_alpha": None}
     values = {
         key: reader.quantity(
@@ -163,6 +159,23 @@ def read_aero(reader: Reader, data, cp_cm_distance, length):
         else:
             aero = _AERO_MODELS[model](**values)
     return aero, {"model": model, **{key: float(value) for key, value in values.items()}}
+
+
+def _read_table(reader: Reader, t: dict, path: str):
+    """[body.aero] of model "table" -> (`TabulatedAero`, resolved table)."""
+    csv_path = reader.file(t, path, "table")
+    symmetry = reader.choice(t, path, "symmetry", SYMMETRIES, "none")
+    CMq = reader.quantity(t, path, "CMq", "dimensionless", 0.0)
+    try:
+        aero = TabulatedAero.from_csv(csv_path, CMq=CMq, symmetry=symmetry)
+    except ValueError as exc:
+        if str(exc).startswith(f"{path}.CMq"):
+            raise ConfigError(str(exc), key=f"{path}.CMq") from exc
+        given = f" (symmetry = {symmetry!r})" if symmetry != "none" else ""
+        key = f"{path}.table"
+        raise ConfigError(f"{key} = {t['table']!r}{given}: {exc}", key=key) from exc
+    resolved = {"model": "table", "table": str(csv_path), "symmetry": symmetry, "CMq": CMq}
+    return aero, resolved
 
 
 def read_initial(reader: Reader, data) -> tuple[InitialConditions, dict]:
