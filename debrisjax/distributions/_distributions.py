@@ -6,15 +6,18 @@ parameters (e.g. d sample / d mean = 1). `mean()` (n,) and `covariance()` (n, n)
 """
 
 import abc
-import math
 
 import equinox as eqx
 import jax
 import jax.numpy as jnp
-from jax.scipy.special import ndtr
+import numpy as np
 from jaxtyping import Array, Float, PRNGKeyArray
 
-_SQRT_2PI = math.sqrt(2.0 * math.pi)
+from .._validation import is_concrete
+from . import _normal_tails
+
+_MAX_SCALES = 1e150
+"""Farthest finite bound from loc, in scales: beyond it (x / 2)^2 overflows in the tails."""
 
 
 class AbstractDistribution(eqx.Module):
@@ -70,37 +73,61 @@ class Normal(_Scalar):
 
 
 class TruncatedNormal(_Scalar):
-    """Gaussian N(loc, scale^2) restricted to [low, high] (low < high; either may be infinite)."""
+    """Gaussian N(loc, scale^2) restricted to [low, high] (low < high; either may be infinite;
+    the interval may lie in either tail, e.g. 37 to 38 scales from `loc`). Sampled by the
+    inverse CDF, moments exact to round-off (`_normal_tails`, docs/model.md section 7)."""
 
     loc: float | Array
     scale: float | Array
     low: float | Array
     high: float | Array
 
+    def __check_init__(self):
+        _check_truncated_normal(self.loc, self.scale, self.low, self.high)
+
     def _bounds(self):
-        return (self.low - self.loc) / self.scale, (self.high - self.loc) / self.scale
+        def standardise(bound):  # +-inf stays +-inf, with no inf * 0 in the derivatives
+            finite = jnp.isfinite(bound)
+            z = (jnp.where(finite, bound, 0.0) - self.loc) / self.scale
+            return jnp.where(finite, z, bound)
+
+        return standardise(jnp.asarray(self.low, float)), standardise(jnp.asarray(self.high, float))
 
     def sample(self, key):
         a, b = self._bounds()
-        z = jax.random.truncated_normal(key, a, b, (), dtype=float)
-        return jnp.reshape(self.loc + self.scale * z, (1,))
-
-    def _moments(self):
-        a, b = self._bounds()
-        pdf = lambda x: jnp.where(jnp.isfinite(x), jnp.exp(-0.5 * x**2) / _SQRT_2PI, 0.0)  # noqa: E731
-        finite = lambda x: jnp.where(jnp.isfinite(x), x, 0.0)  # noqa: E731
-        mass = ndtr(b) - ndtr(a)
-        shift = (pdf(a) - pdf(b)) / mass
-        spread = 1.0 + (finite(a) * pdf(a) - finite(b) * pdf(b)) / mass - shift**2
-        return shift, spread
+        u = jax.random.uniform(key, (), dtype=float, minval=jnp.finfo(float).tiny)
+        return jnp.reshape(self.loc + self.scale * _normal_tails.quantile(a, b, u), (1,))
 
     def mean(self):
-        shift, _ = self._moments()
+        shift, _ = _normal_tails.moments(*self._bounds())
         return jnp.reshape(self.loc + self.scale * shift, (1,))
 
     def variance(self):
-        _, spread = self._moments()
+        _, spread = _normal_tails.moments(*self._bounds())
         return self.scale**2 * spread
+
+
+def _check_truncated_normal(loc, scale, low, high) -> None:
+    """Concrete parameters must be a finite loc, a finite scale > 0 and low < high, each bound
+    infinite or within `_MAX_SCALES` scales of loc; traced ones are not checked."""
+    if not is_concrete((loc, scale, low, high)):
+        return
+    loc, scale, low, high = (np.asarray(v, float) for v in (loc, scale, low, high))
+    reach = f"within {_MAX_SCALES:g} scales of loc"
+    with np.errstate(all="ignore"):
+        near = lambda bound: np.abs(bound - loc) <= _MAX_SCALES * scale  # noqa: E731
+        checks = (
+            ("loc", loc, np.isfinite(loc), "must be finite"),
+            ("scale", scale, np.isfinite(scale) & (scale > 0), "must be in (0, inf)"),
+            ("low", low, np.isneginf(low) | near(low), f"must be -inf or {reach}"),
+            ("high", high, np.isposinf(high) | near(high), f"must be inf or {reach}"),
+            ("high", high, high > low, f"must be above low = {low.tolist()!r}"),
+        )
+    for name, value, ok, requirement in checks:
+        if not np.all(ok):
+            raise ValueError(
+                f"TruncatedNormal {name} = {value.tolist()!r} is not valid: {requirement}"
+            )
 
 
 class Uniform(_Scalar):

@@ -104,7 +104,7 @@ def _dimension(scenario, name: str) -> str:
 def _read_scalar(scenario, nominal: dict, name: str, spec: dict):
     where = f'dispersion."{name}"'
     dist = spec["dist"]
-    if dist not in DISTRIBUTIONS:
+    if not isinstance(dist, str) or dist not in DISTRIBUTIONS:
         raise ConfigError(
             f"{where}.dist = {dist!r}: expected one of "
             f"{', '.join(repr(d) for d in DISTRIBUTIONS)}{suggestion(str(dist), DISTRIBUTIONS)}",
@@ -180,7 +180,10 @@ def _read_scalar(scenario, nominal: dict, name: str, spec: dict):
         "uniform": lambda v: Uniform(v["low"], v["high"]),
         "lognormal": lambda v: LogNormal(v["median"], v["sigma"]),
     }[dist]
-    return build(values), {"dist": dist, **values}
+    try:
+        return build(values), {"dist": dist, **values}
+    except ValueError as exc:  # a constructor's own check (e.g. bounds too many std away)
+        raise ConfigError(f"{where}: {exc}", key=where) from exc
 
 
 def _read_multivariate(scenario, nominal: dict, table, where: str):
