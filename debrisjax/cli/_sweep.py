@@ -3,6 +3,7 @@
 import collections
 import copy
 import pathlib
+import re
 
 import numpy as np
 
@@ -10,9 +11,16 @@ TRAJECTORY_CHUNK = 256
 """Values whose trajectories `--all-trajectories` solves and writes per step."""
 
 
+NEGATIVE_VALUE = re.compile(r"^-\.?\d")
+"""An argument that starts like a negative number (e.g. -1,0.4 or -5 km:5 km:3)."""
+
+
 def register(commands) -> None:
     """Add the `sweep` sub-command."""
     parser = commands.add_parser("sweep", help="run a config for several values of one key")
+    # argparse reads an argument as a value, not an option, when it looks like a negative
+    # number; its own pattern (-1, -0.4) does not cover lists: "--values -1,0.4" needs this.
+    parser._negative_number_matcher = NEGATIVE_VALUE
     parser.add_argument("config", type=pathlib.Path, help="TOML scenario file (one [body])")
     parser.add_argument(
         "--param", required=True, metavar="KEY", help="dotted key path, e.g. body.aero.CD0"
@@ -152,8 +160,9 @@ def _run(args) -> int:
 
 def _check_memory(args) -> None:
     """Refuse, before parsing the values, a sweep whose values alone cannot fit in memory."""
+    from debrisjax.io._memory import check_fits
+
     from . import _sweep_run
-    from ._memory import check_fits
 
     if args.values is not None:
         option, count = "--values", args.values.count(",") + 1
@@ -202,8 +211,8 @@ def _plots(sweep, unit: str, kept: _Kept, times, out) -> list[pathlib.Path]:
 
     from . import _sweep_run
 
-    scenarios = sweep.scenarios(kept.shown)
-    trajectories = list(_sweep_run.sized_trajectories(scenarios, times[kept.shown], held=True))
+    shown = kept.shown
+    trajectories = list(_sweep_run.sized_trajectories(sweep, shown, times[shown], held=True))
     labels = [f"{sweep.param} = {sweep.values[i]}" for i in kept.shown]
     paths = plot_overlay(trajectories, labels, out)
     metrics = {label: np.concatenate(parts) for label, parts in kept.metrics.items()}
@@ -219,8 +228,7 @@ def _write_all_trajectories(sweep, times, folder: pathlib.Path) -> pathlib.Path:
     count = len(sweep.values)
     for start in range(0, count, TRAJECTORY_CHUNK):
         indices = list(range(start, min(start + TRAJECTORY_CHUNK, count)))
-        scenarios = sweep.scenarios(indices)
-        trajectories = _sweep_run.sized_trajectories(scenarios, times[indices])
+        trajectories = _sweep_run.sized_trajectories(sweep, indices, times[indices])
         for index, trajectory in zip(indices, trajectories, strict=True):
             write_trajectory_csv(folder / f"trajectory_{index:06d}.csv", trajectory)
     return folder

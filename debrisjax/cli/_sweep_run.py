@@ -4,7 +4,6 @@ trajectories only of the values asked for, each sampled up to its own impact
 (docs/model.md, "Sweeps and batches")."""
 
 import dataclasses
-import math
 import pathlib
 
 import numpy as np
@@ -20,10 +19,8 @@ PLOTTED = 10
 BYTES_PER_VALUE = 1024
 """Memory kept per swept value [bytes], an upper bound: its text and SI value, the metrics of
 the figure and the rows of one chunk (benchmarks/sweep_memory.py)."""
-BASE_BYTES = 1.5 * 2**30
+BASE_BYTES = 0.75 * 2**30
 """Memory of the process before the first value [bytes]: JAX, the compiled solve, one chunk."""
-TRAJECTORY_SAMPLE_BYTES = 8 * 64
-"""Memory of one trajectory sample [bytes] while it is solved and written (64 float64s)."""
 IMPACT_FIELDS = {
     field.name: ("", lambda impact, name=field.name: getattr(impact, name))
     for field in dataclasses.fields(Impact)
@@ -97,35 +94,14 @@ def plotted_indices(count: int, plotted: int = PLOTTED) -> list[int]:
     return sorted({round(i) for i in np.linspace(0, count - 1, min(count, plotted))})
 
 
-def sample_count(scenarios, impact_times) -> int:
-    """Output samples that cover the longest of these falls (`impact_times` [s]) at each
-    scenario's output_step: rounded up to a power of 2 (few compiled sizes), at most
-    max_time / output_step + 1."""
-    count = 1
-    for scenario, time in zip(scenarios, impact_times, strict=True):
-        step, most = scenario.output_step, math.floor(scenario.max_time / scenario.output_step)
-        needed = math.floor(time / step) + 2 if math.isfinite(time) else 1
-        count = max(count, min(2 ** math.ceil(math.log2(max(needed, 1))), most + 1))
-    return count
-
-
-def sized_trajectories(scenarios, impact_times, *, held: bool = False):
-    """Yield the trajectory of each scenario, sampled every output_step up to its impact (time
-    in `impact_times` [s]), not up to max_time; one sample count for all (`sample_count`).
-    Refuses (`ConfigError`) trajectories that cannot fit in memory: all at once if the caller
-    keeps them (`held`), else one at a time."""
+def sized_trajectories(sweep: Sweep, indices, impact_times, *, held: bool = False):
+    """Yield the trajectory of the values at `indices`, sampled every output_step up to its
+    impact (time in `impact_times` [s]), not up to max_time (`debrisjax.io._sized`); `held`:
+    the caller keeps them all (else one at a time), for the memory check."""
     from debrisjax.io._parameters import build_case, simulate_case
+    from debrisjax.io._sized import output_times
 
-    from ._memory import check_fits
-
-    count = sample_count(scenarios, impact_times)
-    kept = len(scenarios) if held else 1
-    check_fits(
-        f"{kept} trajectories of {count} samples",
-        kept * count * TRAJECTORY_SAMPLE_BYTES,
-        "simulation.output_step",
-        "choose a larger output_step, or --no-plots",
-    )
-    for scenario in scenarios:
-        times = np.arange(count) * scenario.output_step
-        yield simulate_case(scenario, build_case(scenario), saveat=times).trajectory
+    scenarios = sweep.scenarios(indices)
+    times = output_times(scenarios, impact_times, held=len(scenarios) if held else 1)
+    for scenario, saveat in zip(scenarios, times, strict=True):
+        yield simulate_case(scenario, build_case(scenario), saveat=saveat).trajectory

@@ -7,6 +7,9 @@ import re
 from ._config import Scenario, default_config_path, read_toml, scenario_from_dict
 from ._errors import ConfigError
 
+BATCH_CHUNK = 256
+"""Bodies of a batch solved per vmapped call."""
+
 
 def load_scenarios(path=None) -> list[Scenario]:
     """The scenarios of a TOML file: one per `[[body]]` of a batch config (in file order), or
@@ -58,16 +61,37 @@ def _shared_settings(scenario: Scenario) -> dict:
 
 
 def simulate_scenarios(scenarios: list[Scenario]) -> list:
-    """The `Flight` of every scenario, in order. Scenarios that differ only in body and
-    initial state run as one `debrisjax.simulate_batch` (vmapped: one compile per aero model
-    structure); otherwise each runs on its own."""
-    from .._ensemble import simulate_batch
-    from ._schema import core_errors
-
+    """The `Flight` of every scenario, in order, each trajectory sampled every output_step up
+    to its own impact, not up to max_time: a first solve without saved samples finds the
+    impact times (`debrisjax.io._sized`). Scenarios that differ only in body and initial state
+    run as `debrisjax.simulate_batch` calls (vmapped: one compile per aero model structure) of
+    at most `BATCH_CHUNK` elements; otherwise each runs on its own."""
     first = scenarios[0]
     if any(_shared_settings(s) != _shared_settings(first) for s in scenarios[1:]):
-        return [scenario.simulate() for scenario in scenarios]
+        return [_sized_batch([s], len(scenarios))[0] for s in scenarios]
+    flights = []
+    for start in range(0, len(scenarios), BATCH_CHUNK):
+        flights += _sized_batch(scenarios[start : start + BATCH_CHUNK], len(scenarios))
+    return flights
+
+
+def _sized_batch(scenarios: list[Scenario], held: int) -> list:
+    """The flights of scenarios of shared settings, vmapped: impacts, then trajectories up to
+    the longest of their falls (`held`: flights the caller keeps, for the memory check)."""
+    from .. import simulate
+    from .._ensemble import simulate_batch
+    from ._schema import core_errors
+    from ._sized import output_times
+
+    bodies, initials = [s.body for s in scenarios], [s.initial for s in scenarios]
+    kwargs = scenarios[0].simulate_kwargs()
+
+    def solve(saveat) -> list:
+        if len(scenarios) == 1:  # unbatched: e.g. solver = "auto" decides on concrete values
+            return [simulate(bodies[0], initials[0], **{**kwargs, "saveat": saveat})]
+        return simulate_batch(bodies, initials, **{**kwargs, "saveat": saveat})
+
     with core_errors("simulation"):
-        return simulate_batch(
-            [s.body for s in scenarios], [s.initial for s in scenarios], **first.simulate_kwargs()
-        )
+        impacts = solve(None)
+        times = output_times(scenarios, [float(f.impact.time) for f in impacts], held=held)
+        return solve(times[0])

@@ -3,6 +3,8 @@
 import os
 import pathlib
 
+from ._errors import ConfigError
+
 MEMORY_LIMIT_ENV = "DEBRISJAX_MEMORY_LIMIT"
 """Environment variable: a memory budget [bytes] below the available memory."""
 
@@ -23,8 +25,6 @@ def available_memory() -> int:
 
 def check_fits(what: str, needed: float, key: str, advice: str) -> None:
     """`ConfigError` naming `key` if `needed` bytes exceed `available_memory()`."""
-    from debrisjax.io import ConfigError
-
     free = available_memory()
     if needed > free:
         raise ConfigError(
@@ -35,8 +35,6 @@ def check_fits(what: str, needed: float, key: str, advice: str) -> None:
 
 
 def _env_limit(text: str) -> int:
-    from debrisjax.io import ConfigError
-
     try:
         value = float(text)
     except ValueError:
