@@ -19,6 +19,7 @@ FAR = [(8.0, 9.0), (10.0, 11.0), (20.0, 21.0), (37.0, 38.0)]
 TAILS = FAR + [(-b, -a) for a, b in FAR]
 ORDINARY = [(-0.5, 1.0), (0.5, math.inf), (-math.inf, -0.5), (-2.0, 40.0), (-3.0, 3.0), (0.0, 1.0)]
 """Standardised bounds (a, b) = ((low - loc) / scale, (high - loc) / scale)."""
+NARROW = [(0.0, 1e-3), (-1e-3, 2e-3), (20.0, 20.01), (-37.001, -37.0), (1e-8, 2e-8)]
 LOC, SCALE = 100.0, 5.0
 N = 20_000
 KEYS = jax.random.split(jax.random.key(11), N)
@@ -59,6 +60,14 @@ def test_mean_and_std_to_1e_10(a, b):
     assert math.sqrt(float(dist.variance())) / SCALE == pytest.approx(std, rel=1e-10)
 
 
+@pytest.mark.parametrize("a, b", NARROW)
+def test_narrow_interval_mean_and_std_to_1e_10(a, b):
+    dist = TruncatedNormal(0.0, 1.0, a, b)  # scipy's std is off by up to 8e-7 here
+    mean, std = _quadrature_moments(a, b)
+    assert float(dist.mean()[0]) == pytest.approx(mean, rel=1e-10)
+    assert math.sqrt(float(dist.variance())) == pytest.approx(std, rel=1e-10)
+
+
 @pytest.mark.parametrize("a, b", TAILS + ORDINARY)
 def test_samples_inside_distinct_and_distributed_as_truncnorm(a, b):
     dist = _dist(a, b)
@@ -80,7 +89,9 @@ def test_quantile_matches_truncnorm_ppf(a, b):
     assert float(quantile(a, b, 1 - u)) == pytest.approx(mirrored, rel=1e-12)
 
 
-@pytest.mark.parametrize("a, b", [(20.0, 21.0), (-38.0, -37.0), (37.0, math.inf), (0.5, math.inf)])
+@pytest.mark.parametrize(
+    "a, b", [(20.0, 21.0), (-38.0, -37.0), (37.0, math.inf), (0.5, math.inf), (20.0, 20.01)]
+)
 def test_sample_mean_and_variance_are_differentiable(a, b):
     key = jax.random.key(5)
     params = np.array([LOC, SCALE, LOC + SCALE * a, LOC + SCALE * b])

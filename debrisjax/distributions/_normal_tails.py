@@ -12,6 +12,7 @@ import math
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 from jax.scipy.special import erf, erfc, erfcx, ndtri
 
 _SQRT2 = math.sqrt(2.0)
@@ -19,6 +20,8 @@ _MILLS_SCALE = math.sqrt(0.5 * math.pi)  # Phi(x) / phi(x) = _MILLS_SCALE erfcx(
 _LOG_NORMAL_MIN = -700.0  # exp of a log-probability above this is a normal float64
 _CF_START = 3.0  # continued fraction from here up (60 terms: 1e-17 relative at 3 sigma)
 _CF_TERMS = 60
+_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(16)
+_NARROW = 2.0  # log phi varies by less than this over a narrow interval (16 nodes: 1e-15)
 
 
 @jax.custom_jvp
@@ -140,10 +143,30 @@ def _straddle_moments(lo, hi):
     return shift, 1.0 + (xp_lo - xp_hi) / z - shift**2
 
 
+def _narrow_moments(mid, half):
+    """(mean, variance) on [mid - half, mid + half] by Gauss-Legendre in x = mid + half t,
+    weight exp(-mid half t - half^2 t^2 / 2), both moments about their own centre."""
+    t = jnp.asarray(_GL_NODES)
+    weight = _GL_WEIGHTS * jnp.exp(-mid * half * t - 0.5 * half**2 * t**2)
+    t_mean = jnp.sum(weight * t) / jnp.sum(weight)
+    t_var = jnp.sum(weight * (t - t_mean) ** 2) / jnp.sum(weight)
+    return mid + half * t_mean, half**2 * t_var
+
+
 def moments(a, b):
-    """(mean, variance) of the standard normal restricted to [a, b], a < b."""
+    """(mean, variance) of the standard normal restricted to [a, b], a < b.
+
+    A narrow interval (log phi varying by less than `_NARROW` over it, where the closed forms
+    below cancel) by quadrature; else one side of the mean from the excess over its near
+    bound, across the mean by the textbook formulas."""
     flip, lo, hi, one_sided = _mirrored(a, b)
+    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    narrow = jnp.isfinite(half) & (jnp.abs(mid) * half + 0.5 * half**2 < _NARROW)
+    mean_0, var_0 = _narrow_moments(jnp.where(narrow, mid, 0.0), jnp.where(narrow, half, 1.0))
+    one_sided = one_sided & ~narrow
     mean_1, var_1 = _one_sided_moments(jnp.where(one_sided, lo, 0.0), jnp.where(one_sided, hi, 1.0))
-    mean_2, var_2 = _straddle_moments(jnp.where(one_sided, -1.0, lo), jnp.where(one_sided, 1.0, hi))
-    mean = jnp.where(one_sided, mean_1, mean_2)
-    return jnp.where(flip, -mean, mean), jnp.where(one_sided, var_1, var_2)
+    straddle = ~(narrow | one_sided)
+    mean_2, var_2 = _straddle_moments(jnp.where(straddle, lo, -1.0), jnp.where(straddle, hi, 1.0))
+    mean = jnp.where(narrow, mean_0, jnp.where(one_sided, mean_1, mean_2))
+    var = jnp.where(narrow, var_0, jnp.where(one_sided, var_1, var_2))
+    return jnp.where(flip, -mean, mean), var
