@@ -3,9 +3,10 @@
 Probabilities are carried as logarithms of the side of the mean that keeps their precision:
 log Phi(x) below the mean, log Q(x) = log Phi(-x) above it, from the scaled complementary
 error function erfcx. An interval wholly on one side of the mean is mirrored onto the upper
-side, where its mass is Q(lo) (1 - Q(hi) / Q(lo)) and its moments come from the
-excess X - lo over the near bound (a continued fraction), so bounds 37 sigma from the mean
-keep full precision. Every function is elementwise, traceable and differentiable in a and b.
+side, where its mass is Q(lo) (1 - Q(hi) / Q(lo)) and its moments come from the excess
+X - lo over the near bound (a continued fraction), so bounds 37 sigma from the mean keep full
+precision; a narrow interval's moments come from quadrature. Every function is elementwise,
+traceable and differentiable in a and b.
 """
 
 import math
@@ -128,8 +129,8 @@ def _one_sided_moments(lo, hi):
 
 
 def _straddle_moments(lo, hi):
-    """(mean, variance) on [lo, hi], lo < 0 < hi, by the textbook formulas (Z >= Phi(0) -
-    Phi(lo) is not small there)."""
+    """(mean, variance) on [lo, hi], lo < 0 < hi, by the textbook formulas: on an interval
+    across the mean that is not narrow, Z is not small and nothing cancels."""
     z = 0.5 * (erf(hi / _SQRT2) - erf(lo / _SQRT2))
 
     def pdf_terms(x):  # (phi(x), x phi(x)), 0 at x = +-inf
