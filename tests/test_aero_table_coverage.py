@@ -165,3 +165,10 @@ def test_cli_proc_environ_not_echoed(tmp_path):
     lines = run.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("error: body.aero.table"), run.stderr
     assert "do-not-print-4242" not in run.stderr + run.stdout
+
+
+def test_too_many_angles_refused_before_the_dense_solve():
+    alpha = np.linspace(0.0, 360.0, 1441, endpoint=False)
+    with pytest.raises(ValueError, match=r"1441 angles on the circle.*at most 1440"):
+        dj.TabulatedAero(alpha, 0 * alpha, 1 + 0 * alpha, 0 * alpha)
+    assert dj.TabulatedAero(alpha[:-1], 0 * alpha[:-1], 1 + 0 * alpha[:-1], 0 * alpha[:-1])

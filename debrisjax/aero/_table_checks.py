@@ -10,8 +10,9 @@ from ._spline import TWO_PI
 SYMMETRIES = ("none", "mirror")
 """`symmetry` of a table: "none" (it covers the full circle) or "mirror" (0 to 180 deg of a body
 symmetric about its axis: C_L, C_M odd and C_D even about 0 and 180 deg)."""
-MAX_ANGLES = 3600
-"""Most angles on the circle (a 0.1 deg spacing): the spline's dense solve grows like n^3."""
+MAX_ANGLES = 1440
+"""Most angles on the circle (a 0.25 deg spacing): the spline's dense solve grows like n^3
+(1440 angles: about 0.5 s)."""
 _ZERO = 1e-9
 """Relative tolerance of "equal" and "zero": a fraction of the column's largest magnitude."""
 
@@ -49,7 +50,7 @@ def full_circle(columns: dict, where: str, label: Callable[[int], str], symmetry
     if not 4 <= n <= MAX_ANGLES:
         raise ValueError(
             f"{where}: the table gives {n} angles on the circle (symmetry = {symmetry!r}); a "
-            f"periodic spline needs at least 4 and at most {MAX_ANGLES} (a 0.1 deg spacing)"
+            f"periodic spline needs at least 4 and at most {MAX_ANGLES} (a 0.25 deg spacing)"
         )
     return columns
 

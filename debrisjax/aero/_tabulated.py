@@ -29,7 +29,7 @@ class TabulatedAero(AbstractAero):
     cover [0, 360] deg: a last row at 360 deg repeats the 0 deg row, and the gap across 360 deg
     is no wider than the largest spacing between rows. With `symmetry = "mirror"` (a body
     symmetric about its axis) they run from 0 to 180 deg and C(360 - a) = (-C_L, C_D, -C_M)(a).
-    4 to 3600 angles on the circle. Concrete tables are checked (rows, coverage, and C_D >= 0 on
+    4 to 1440 angles on the circle. Concrete tables are checked (rows, coverage, and C_D >= 0 on
     the whole spline, not only at the rows: docs/model.md section 4) and their spline computed
     with numpy; traced tables are mirrored and splined with jax.numpy, unchecked.
 
