@@ -3,11 +3,15 @@
 import math
 
 import equinox as eqx
-import jax.numpy as jnp
-from jaxtyping import Array, Bool
+from jaxtyping import Array
 
-from ._validation import check_range
+from ._ranges import Checked, check_all, under
 from .aero import AbstractAero
+
+_CHECKED = tuple(
+    Checked(f"body.{name}", name)
+    for name in ("mass", "length", "radius", "reference_area", "inertia", "cp_cm_distance")
+)
 
 
 def default_pitch_inertia(mass, length, radius):
@@ -32,8 +36,8 @@ class Body(eqx.Module):
     `default_pitch_inertia`), centre-of-pressure distance d = x_cp - x_cm behind the centre of
     mass [m] (informational unless the aero model was built from it) and an aero model.
 
-    Concrete non-physical values raise `ValueError` naming the field, the value and the valid
-    range; traced values are judged by `is_physical()` (the solver reports "non_physical").
+    Valid ranges: `debrisjax._ranges.RANGES`. Concrete values outside them raise `ValueError`
+    naming the field, the value and the range; traced ones give the status "non_physical".
     """
 
     mass: float | Array
@@ -64,26 +68,8 @@ class Body(eqx.Module):
         self.aero = aero
 
     def __check_init__(self):
-        for field, unit in [
-            ("mass", "kg"),
-            ("length", "m"),
-            ("radius", "m"),
-            ("reference_area", "m^2"),
-            ("inertia", "kg m^2"),
-        ]:
-            check_range(f"body.{field}", getattr(self, field), low=0.0, unit=unit)
-        check_range("body.cp_cm_distance", self.cp_cm_distance, unit="m")
+        check_all(self, _CHECKED)
 
-    def is_physical(self) -> Bool[Array, ""]:
-        """True when every field is finite and mass, sizes, area and inertia are positive."""
-        positive = jnp.stack(
-            [
-                jnp.asarray(x, float)
-                for x in (self.mass, self.length, self.radius, self.reference_area, self.inertia)
-            ]
-        )
-        return (
-            jnp.all(positive > 0)
-            & jnp.all(jnp.isfinite(positive))
-            & jnp.isfinite(self.cp_cm_distance)
-        )
+    def checked_fields(self) -> tuple[Checked, ...]:
+        """Every checked input of the body and its aero model (`debrisjax._ranges`)."""
+        return _CHECKED + under("aero", self.aero.checked_fields())

@@ -3,7 +3,12 @@
 import equinox as eqx
 from jaxtyping import Array
 
-from ._validation import check_range
+from ._ranges import Checked, check_all
+
+_CHECKED = tuple(
+    Checked(f"initial.{name}", name)
+    for name in ("x", "altitude", "speed", "flight_path_angle", "angle_of_attack", "pitch_rate")
+)
 
 
 class InitialConditions(eqx.Module):
@@ -20,9 +25,9 @@ class InitialConditions(eqx.Module):
     pitch_rate: float | Array = 0.0
 
     def __check_init__(self):
-        check_range("initial.x", self.x, unit="m")
-        check_range("initial.altitude", self.altitude, unit="m")
-        check_range("initial.speed", self.speed, low=0.0, low_inclusive=True, unit="m/s")
-        check_range("initial.flight_path_angle", self.flight_path_angle, unit="rad")
-        check_range("initial.angle_of_attack", self.angle_of_attack, unit="rad")
-        check_range("initial.pitch_rate", self.pitch_rate, unit="rad/s")
+        check_all(self, _CHECKED)
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        """Every checked field (`debrisjax._ranges`); the altitude is further bounded by the
+        environment (`debrisjax._ranges.relational_ranges`)."""
+        return _CHECKED

@@ -6,6 +6,7 @@ import equinox as eqx
 import numpy as np
 from jaxtyping import Array, Bool, Float, Int, PyTree
 
+from ._ranges import INPUT_KEYS
 from ._status import status_label
 
 TRAJECTORY_UNITS = {
@@ -72,7 +73,8 @@ class Impact(eqx.Module):
     `Status` code), validity: the validity indicator of an approximate model at impact (for
     the free-fall-coordinate models g t / V, the maximum over the fall; 0.0 for the exact
     planar model; the approximation needs it << 1), num_steps: accepted solver steps over all
-    segments.
+    segments, invalid_input: for status "non_physical", the index of the first invalid input
+    in `debrisjax._ranges.INPUT_KEYS` (e.g. 'body.aero.CD0'; `invalid_input_key`), else -1.
     """
 
     time: Float[Array, ""]
@@ -90,6 +92,7 @@ class Impact(eqx.Module):
     status: Int[Array, ""]
     validity: Float[Array, ""]
     num_steps: Int[Array, ""]
+    invalid_input: Int[Array, ""]
 
 
 VALIDITY_WARNING = 1.0
@@ -101,6 +104,12 @@ class Flight(eqx.Module):
 
     impact: Impact
     trajectory: Trajectory | None
+
+
+def invalid_input_key(code) -> str:
+    """The config key path of an `Impact.invalid_input` code ('' for -1)."""
+    code = int(np.asarray(code))
+    return "" if code < 0 else INPUT_KEYS[code]
 
 
 def regime(impact: Impact) -> str:
@@ -137,4 +146,5 @@ def impact_summary(impact: Impact) -> dict:
         "status": status_label(impact.status),
         "validity_indicator": value("validity"),
         "solver_steps": int(np.asarray(impact.num_steps)),
+        "invalid_input": invalid_input_key(impact.invalid_input),
     }

@@ -15,11 +15,12 @@ from ._body import Body
 from ._environment import Environment
 from ._gravity import AbstractGravity, ConstantGravity
 from ._initial import InitialConditions
+from ._ranges import Checked, check, check_all, first_invalid, sanitized, under
 from ._results import Flight, Impact, Trajectory
 from ._solver_choice import choose_solver
 from ._solvers import resolve_solver
 from ._status import Status
-from ._validation import check_range, is_concrete
+from ._validation import is_concrete
 from ._wind import AbstractWind, ConstantWind
 from .atmosphere import USSA76, AbstractAtmosphere
 from .dynamics import AbstractModel, PlanarModel
@@ -103,25 +104,54 @@ def simulate(
 
 
 def _check_edges(initial, env, rtol, atol, max_time):
-    check_range("simulation.rtol", rtol, low=0.0, high=1.0)
-    check_range("simulation.atol", atol, low=0.0)
-    check_range("simulation.max_time", max_time, low=0.0, unit="s")
-    env.atmosphere.check_altitude(env.ground_altitude, "simulation.ground_altitude")
-    env.atmosphere.check_altitude(initial.altitude, "initial.altitude")
-    if is_concrete((initial.altitude, env.ground_altitude)) and np.any(
-        np.asarray(initial.altitude) <= np.asarray(env.ground_altitude)
-    ):
-        raise ValueError(
-            f"initial.altitude = {initial.altitude} m is not valid: must be above the ground "
-            f"altitude {env.ground_altitude} m"
-        )
+    """The concrete checks of what no constructor checked: tolerances, time span, the ground
+    and the release inside the atmosphere model, the release above the ground."""
+    inputs = _Inputs(None, initial, env, rtol, atol, max_time)
+    ground = Checked("simulation.ground_altitude", "env.ground_altitude", env.ground_range())
+    check_all(inputs, (*_TOLERANCES, ground))
+    if is_concrete(env.ground_altitude):
+        check("initial.altitude", initial.altitude, env.release_range())
+
+
+class _Inputs(eqx.Module):
+    """Everything a fall depends on that has a valid range (`debrisjax._ranges`)."""
+
+    body: Body | None
+    initial: InitialConditions
+    env: Environment
+    rtol: Array
+    atol: Array
+    max_time: Array
+
+
+_TOLERANCES = (
+    Checked("simulation.rtol", "rtol"),
+    Checked("simulation.atol", "atol"),
+    Checked("simulation.max_time", "max_time"),
+)
+
+
+def _validated(inputs: _Inputs):
+    """(inputs with every invalid value replaced by a safe one, index of the first invalid
+    input in `debrisjax._ranges.INPUT_KEYS` or -1): the traced twin of the concrete checks."""
+    fields = (
+        under("body", inputs.body.checked_fields())
+        + under("initial", inputs.initial.checked_fields())
+        + under("env", inputs.env.checked_fields())
+        + _TOLERANCES
+    )
+    code, _ = first_invalid(inputs, fields)
+    inputs = sanitized(inputs, fields)
+    release = (Checked("initial.altitude", "initial.altitude", inputs.env.release_range()),)
+    release_code, _ = first_invalid(inputs, release)
+    return sanitized(inputs, release), jnp.where(code < 0, release_code, code)
 
 
 def _output_times(saveat, max_time):
     if saveat is None:
         return None
     if np.ndim(saveat) == 0:
-        check_range("simulation.output_step", saveat, low=0.0, unit="s")
+        check("simulation.output_step", saveat)
         count = int(np.floor(float(max_time) / float(saveat) + 1e-9)) + 1
         return jnp.asarray(np.arange(count) * float(saveat))  # NumPy: no eager JAX op
     times = jnp.asarray(saveat, float)
@@ -157,10 +187,10 @@ def _simulate(
     adjoint,
     root_finder,
 ):
-    finite_initial = jnp.all(
-        jnp.stack([jnp.isfinite(jnp.asarray(x, float)) for x in jax.tree_util.tree_leaves(initial)])
-    )
-    physical = body.is_physical() & finite_initial
+    inputs, invalid = _validated(_Inputs(body, initial, env, rtol, atol, max_time))
+    body, initial, env = inputs.body, inputs.initial, inputs.env
+    rtol, atol, max_time = inputs.rtol, inputs.atol, inputs.max_time
+    physical = invalid < 0
     y0 = model.initial_state(body, initial, env)
     t_end = jnp.where(physical, max_time, 0.0)  # a non-physical input is not integrated
     ends = _solve_segments(
@@ -180,7 +210,7 @@ def _simulate(
         adjoint=adjoint,
         root_finder=root_finder,
     )
-    return _flight(body, initial, env, model, times, y0, ends)
+    return _flight(body, initial, env, model, times, y0, ends, invalid)
 
 
 class _SolveEnds(NamedTuple):
@@ -197,8 +227,27 @@ class _SolveEnds(NamedTuple):
     num_steps: Array
 
 
-def _flight(body, initial, env, model, times, y0, ends: _SolveEnds):
-    """The `Flight` from the end points of the solve and the samples at `times`."""
+def _speed_limit(initial, env):
+    """An upper bound [m/s] on the ground speed of any fall from this release: twice the
+    release airspeed, the wind and the drag-free fall speed sqrt(2 g h) together (air-relative
+    mechanical energy does not grow; the wind adds at most twice its largest speed), plus
+    100 m/s. A state beyond it is a diverged solve, not physics (docs/model.md section 6)."""
+    drop = jnp.maximum(initial.altitude - env.ground_altitude, 0.0)
+    fall = jnp.sqrt(2.0 * env.gravity(env.ground_altitude) * drop)
+    return 2.0 * (initial.speed + fall + 2.0 * env.wind.max_speed()) + 100.0
+
+
+def _full_rotations(alpha_change):
+    """floor(|alpha_change| / 2 pi) as an integer; -1 where that is not finite or would not
+    fit in 32 bits (only a failed solve gets there)."""
+    turns = jnp.abs(alpha_change) / (2 * jnp.pi)
+    fits = jnp.isfinite(turns) & (turns < 2.0**31)
+    return jnp.where(fits, jnp.floor(jnp.where(fits, turns, 0.0)), -1).astype(int)
+
+
+def _flight(body, initial, env, model, times, y0, ends: _SolveEnds, invalid):
+    """The `Flight` from the end points of the solve and the samples at `times`; a diverged
+    solve (a non-finite state, or a speed beyond `_speed_limit`) gets "solver_failure"."""
     t_apogee, y_apogee, reached_apogee, apogee_altitude, t_final, y_final, status = ends[:7]
     observe = lambda t, y: model.observables(t, y, body, env)  # noqa: E731
     start, at_apogee, final = (
@@ -211,6 +260,11 @@ def _flight(body, initial, env, model, times, y0, ends: _SolveEnds):
     )
     alpha_change = final["theta"] - start["theta"] - gamma_change
     speed = jnp.hypot(final["u"], final["w"])
+    finite = jnp.all(
+        jnp.stack([jnp.all(jnp.isfinite(leaf)) for leaf in jax.tree_util.tree_leaves(y_final)])
+    )
+    diverged = ~finite | ~(speed <= _speed_limit(initial, env))
+    status = jnp.where((status != Status.NON_PHYSICAL) & diverged, Status.SOLVER_FAILURE, status)
     impact = Impact(
         time=t_final,
         x=final["x"],
@@ -223,8 +277,9 @@ def _flight(body, initial, env, model, times, y0, ends: _SolveEnds):
         apogee=apogee_altitude,
         apogee_time=jnp.where(reached_apogee, t_apogee, 0.0),
         alpha_change=alpha_change,
-        full_rotations=jnp.floor(jnp.abs(alpha_change) / (2 * jnp.pi)).astype(int),
+        full_rotations=_full_rotations(alpha_change),
         status=status.astype(int),
+        invalid_input=invalid.astype(int),
         validity=jnp.asarray(final.get("validity", 0.0), float),
         num_steps=ends.num_steps,
     )
@@ -269,6 +324,16 @@ def _trajectory(times, samples, t_final, y_final, initial, observe):
         density=obs["density"],
         state=samples,
     )
+
+
+def _highest_without_apogee(initial, env, model, body, t_final, y_final):
+    """The apogee [m] of a fall whose apogee event did not occur: the release altitude, or the
+    final altitude if higher; for a body still climbing above the atmosphere model's range
+    (where no air is left to slow it), its ballistic apogee in vacuum, inf if it escapes."""
+    z, w = model.altitude(t_final, y_final), model.vertical_speed(t_final, y_final, body, env)
+    above = (w > 0) & (z > env.atmosphere.z_max)
+    ballistic = env.gravity.ballistic_apogee(z, jnp.where(above, w, 0.0))
+    return jnp.where(above, ballistic, jnp.maximum(initial.altitude, z))
 
 
 def _solve_segments(
@@ -415,12 +480,17 @@ def _solve_segments(
     status = jnp.where(ended, status, extra_status)
     t_apogee = jnp.where(reached_apogee, t_apogee, 0.0)
     apogee_altitude = jnp.where(
-        reached_apogee, model.altitude(t_apogee, y_apogee), initial.altitude
+        reached_apogee,
+        model.altitude(t_apogee, y_apogee),
+        _highest_without_apogee(initial, env, model, body, t_final, y_final),
     )
     status = jnp.where(physical, status, Status.NON_PHYSICAL)
     left_atmosphere = env.atmosphere.out_of_range(apogee_altitude)
+    unfinished = (status == Status.MAX_TIME) | (status == Status.MAX_STEPS)
     status = jnp.where(
-        (status == Status.IMPACT) & left_atmosphere, Status.OUT_OF_ATMOSPHERE, status
+        ((status == Status.IMPACT) | unfinished) & left_atmosphere,
+        Status.OUT_OF_ATMOSPHERE,
+        status,
     )
     saved_samples = None
     if times is not None:

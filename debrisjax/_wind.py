@@ -7,7 +7,8 @@ import jax.numpy as jnp
 import numpy as np
 from jaxtyping import Array, ArrayLike, Float
 
-from ._validation import check_range, is_concrete
+from ._ranges import Checked, check_all
+from ._validation import is_concrete
 
 
 class AbstractWind(eqx.Module):
@@ -17,6 +18,14 @@ class AbstractWind(eqx.Module):
     def __call__(self, z: ArrayLike) -> Float[Array, "..."]:
         """W(Z) [m/s]."""
 
+    @abc.abstractmethod
+    def max_speed(self) -> Float[Array, ""]:
+        """The largest |W| [m/s] at any altitude."""
+
+    @abc.abstractmethod
+    def checked_fields(self) -> tuple[Checked, ...]:
+        """The inputs with a valid range (`debrisjax._ranges`), paths relative to the wind."""
+
 
 class ConstantWind(AbstractWind):
     """The same wind W at every altitude (W = 0: still air)."""
@@ -24,7 +33,13 @@ class ConstantWind(AbstractWind):
     speed: float | Array = 0.0
 
     def __check_init__(self):
-        check_range("wind.speed", self.speed, unit="m/s")
+        check_all(self, self.checked_fields())
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        return (Checked("wind.speed", "speed"),)
+
+    def max_speed(self) -> Float[Array, ""]:
+        return jnp.abs(jnp.asarray(self.speed, float))
 
     def __call__(self, z: ArrayLike) -> Float[Array, "..."]:
         return self.speed + 0.0 * jnp.asarray(z)
@@ -48,8 +63,16 @@ class ProfileWind(AbstractWind):
             raise ValueError(f"wind.profile needs at least 2 altitudes, got {altitudes.size}")
         if np.any(np.diff(altitudes) <= 0):
             raise ValueError("wind.profile altitudes must be strictly increasing")
-        check_range("wind.profile.altitude", altitudes, unit="m")
-        check_range("wind.profile.speed", self.speeds, unit="m/s")
+        check_all(self, self.checked_fields())
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        return (
+            Checked("wind.profile.altitude", "altitudes"),
+            Checked("wind.profile.speed", "speeds"),
+        )
+
+    def max_speed(self) -> Float[Array, ""]:
+        return jnp.max(jnp.abs(self.speeds))
 
     def covers(self, z: ArrayLike) -> Array:
         """True where `z` [m] lies inside the tabulated altitudes."""

@@ -176,7 +176,7 @@ def test_exponential():
     [
         (lambda: ConstantDensity(-1.0), "atmosphere.density", "-1.0"),
         (lambda: ConstantDensity(1.2, temperature=0.0), "atmosphere.temperature", "0.0"),
-        (lambda: Exponential(0.0, 8500.0), "atmosphere.rho0", "0.0"),
+        (lambda: Exponential(-1.0, 8500.0), "atmosphere.density", "-1.0"),
         (lambda: Exponential(1.2, -5.0), "atmosphere.scale_height", "-5.0"),
         (lambda: Exponential(1.2, math.nan), "atmosphere.scale_height", "nan"),
     ],

@@ -112,7 +112,7 @@ def _edit(path, value):
         ("body.name", 3, "body.name", "expected a string"),
         ("body.aero", 3, "body.aero", "expected a table"),
         ("simulation.max_steps", 1.5, "simulation.max_steps", "integer"),
-        ("initial.altitude", "-5 m", "initial.altitude", "outside the range"),
+        ("initial.altitude", "-5 m", "initial.altitude", "not valid"),
         ("simulation.ground_altitude", "20 km", "initial.altitude", "above"),
         ("wind.speed", "3 deg", "wind.speed", "expected a speed"),
         ("wind.profile", "nowhere.csv", "wind.profile", "file not found"),

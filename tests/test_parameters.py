@@ -89,7 +89,10 @@ def test_scaled_ussa76_multiplies_density_and_pressure_only():
 
 
 def test_config_density_scale_is_checked():
-    with pytest.raises(ConfigError, match="atmosphere.density_scale = 0.0: must be positive"):
+    with pytest.raises(
+        ConfigError,
+        match=r"atmosphere.density_scale = 0.0 is not valid: must be a finite number in \(0, ",
+    ):
         _constant_density(atmosphere={"model": "constant", "density": 1.2, "density_scale": 0.0})
 
 

@@ -20,6 +20,10 @@ class AbstractAero(eqx.Module):
     CMq: eqx.AbstractVar[float | Array]
 
     @abc.abstractmethod
+    def checked_fields(self) -> tuple:
+        """The `debrisjax._ranges.Checked` inputs of the model, paths relative to it."""
+
+    @abc.abstractmethod
     def coefficients(
         self, alpha: ArrayLike
     ) -> tuple[Float[Array, "..."], Float[Array, "..."], Float[Array, "..."]]:

@@ -6,7 +6,7 @@ import equinox as eqx
 import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
 
-from .._validation import check_range
+from .._ranges import Checked, check_all
 from ._abstract import AbstractAero
 
 
@@ -31,7 +31,10 @@ class ConstantDragAero(AbstractAero):
         self.CMq = 0.0
 
     def __check_init__(self):
-        check_range("body.aero.CD", self.CD, low=0.0)
+        check_all(self, self.checked_fields())
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        return (Checked("body.aero.CD", "CD"),)
 
     def coefficients(
         self, alpha: ArrayLike

@@ -6,7 +6,7 @@ import equinox as eqx
 import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
 
-from .._validation import check_range
+from .._ranges import Checked, check, check_all
 from ._abstract import AbstractAero
 
 
@@ -38,11 +38,13 @@ class FullCircleAero(AbstractAero):
     CMq: Array = eqx.field(default=0.0, converter=_as_float)
 
     def __check_init__(self):
-        check_range("body.aero.CD0", self.CD0, low=0.0, low_inclusive=True)
-        check_range("body.aero.CL_alpha", self.CL_alpha, low=0.0, low_inclusive=True, unit="1/rad")
-        check_range("body.aero.CW", self.CW, low=0.0, low_inclusive=True)
-        check_range("body.aero.CM_alpha", self.CM_alpha, unit="1/rad")
-        check_range("body.aero.CMq", self.CMq, high=0.0)
+        check_all(self, self.checked_fields())
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        return tuple(
+            Checked(f"body.aero.{name}", name)
+            for name in ("CD0", "CL_alpha", "CW", "CM_alpha", "CMq")
+        )
 
     @classmethod
     def from_cp_cm_distance(
@@ -60,8 +62,8 @@ class FullCircleAero(AbstractAero):
         centre of mass (statically stable at 0 deg, unstable at 180 deg); `length` l > 0 [m] is the
         reference length of C_M.
         """
-        check_range("body.aero.cp_cm_distance", cp_cm_distance, unit="m")
-        check_range("body.aero.length", length, low=0.0, unit="m")
+        check("body.cp_cm_distance", cp_cm_distance)
+        check("body.length", length)
         # Plain arithmetic: Python floats stay Python floats (no eager JAX op to dispatch).
         CM_alpha = -CL_alpha * cp_cm_distance / length
         return cls(CD0=CD0, CL_alpha=CL_alpha, CW=CW, CM_alpha=CM_alpha, CMq=CMq)

@@ -6,7 +6,7 @@ import equinox as eqx
 import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
 
-from .._validation import check_range
+from .._ranges import Checked, check_all
 from ._abstract import AbstractAero
 
 
@@ -33,10 +33,12 @@ class LinearAero(AbstractAero):
     CMq: Array = eqx.field(default=0.0, converter=_as_float)
 
     def __check_init__(self):
-        check_range("body.aero.CD0", self.CD0, low=0.0, low_inclusive=True)
-        check_range("body.aero.CL_alpha", self.CL_alpha, low=0.0, low_inclusive=True, unit="1/rad")
-        check_range("body.aero.CM_alpha", self.CM_alpha, unit="1/rad")
-        check_range("body.aero.CMq", self.CMq, high=0.0)
+        check_all(self, self.checked_fields())
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        return tuple(
+            Checked(f"body.aero.{name}", name) for name in ("CD0", "CL_alpha", "CM_alpha", "CMq")
+        )
 
     def coefficients(
         self, alpha: ArrayLike

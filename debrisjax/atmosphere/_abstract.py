@@ -7,6 +7,7 @@ import jax.numpy as jnp
 import numpy as np
 from jaxtyping import Array, ArrayLike, Bool, Float
 
+from .._ranges import Checked
 from .._validation import is_concrete
 
 
@@ -21,6 +22,10 @@ class AbstractAtmosphere(eqx.Module):
 
     z_min: eqx.AbstractVar[float]
     z_max: eqx.AbstractVar[float]
+
+    @abc.abstractmethod
+    def checked_fields(self) -> tuple[Checked, ...]:
+        """The inputs with a valid range (`debrisjax._ranges`), paths relative to the model."""
 
     @abc.abstractmethod
     def density(self, z: ArrayLike) -> Float[Array, "..."]:

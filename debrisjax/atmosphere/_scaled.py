@@ -3,7 +3,7 @@
 import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
 
-from .._validation import check_range
+from .._ranges import Checked, check_all, under
 from ._abstract import AbstractAtmosphere
 
 
@@ -18,7 +18,12 @@ class ScaledAtmosphere(AbstractAtmosphere):
     density_scale: float | Array
 
     def __check_init__(self):
-        check_range("atmosphere.density_scale", self.density_scale, low=0.0)
+        check_all(self, self.checked_fields()[:1])
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        return (Checked("atmosphere.density_scale", "density_scale"),) + under(
+            "base", self.base.checked_fields()
+        )
 
     @property
     def z_min(self) -> float:

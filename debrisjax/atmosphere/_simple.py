@@ -4,6 +4,7 @@ import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
 
 from .._constants import G0
+from .._ranges import Checked, check_all
 from .._validation import check_range
 from ._abstract import AbstractAtmosphere
 from ._ussa76 import GAMMA, M0, RSTAR
@@ -43,9 +44,14 @@ class ConstantDensity(AbstractAtmosphere):
         self.z_max = z_max
 
     def __check_init__(self):
-        check_range("atmosphere.density", self.rho, low=0.0, low_inclusive=True, unit="kg/m^3")
-        check_range("atmosphere.temperature", self.air_temperature, low=0.0, unit="K")
+        check_all(self, self.checked_fields())
         check_range("atmosphere.z_max", self.z_max, low=self.z_min, unit="m")
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        return (
+            Checked("atmosphere.density", "rho"),
+            Checked("atmosphere.temperature", "air_temperature"),
+        )
 
     def density(self, z: ArrayLike) -> Float[Array, "..."]:
         """Air density [kg/m^3]: `rho` everywhere."""
@@ -79,9 +85,14 @@ class Exponential(AbstractAtmosphere):
     z_max: float = 1.0e6
 
     def __check_init__(self):
-        check_range("atmosphere.rho0", self.rho0, low=0.0, unit="kg/m^3")
-        check_range("atmosphere.scale_height", self.scale_height, low=0.0, unit="m")
+        check_all(self, self.checked_fields())
         check_range("atmosphere.z_max", self.z_max, low=self.z_min, unit="m")
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        return (
+            Checked("atmosphere.density", "rho0"),
+            Checked("atmosphere.scale_height", "scale_height"),
+        )
 
     def density(self, z: ArrayLike) -> Float[Array, "..."]:
         """Air density [kg/m^3]: rho0 exp(-z/scale_height)."""

@@ -169,6 +169,9 @@ class USSA76(AbstractAtmosphere):
     z_min: float = 0.0
     z_max: float = 1.0e6
 
+    def checked_fields(self) -> tuple:
+        return ()
+
     def __check_init__(self):
         top = 1.0e6
         check_range("atmosphere.z_min", self.z_min, low=0.0, high=top, low_inclusive=True, unit="m")
