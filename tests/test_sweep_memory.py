@@ -90,3 +90,22 @@ def test_batch_trajectories_sized_by_the_fall():
     step, max_time = scenarios[0].output_step, scenarios[0].max_time
     for flight in flights:
         assert len(flight.trajectory.t) <= 2 * (longest / step + 2) + 1 < max_time / step
+
+
+@pytest.mark.parametrize(
+    ("param", "values"),
+    [("body.aero.CD0", [0.3, 0.45, 0.6, "0.7"]), ("simulation.max_time", ["60 s", 2000.0])],
+)
+def test_chunked_impacts_equal_single_runs(long_max_time, param, values):
+    """Chunks of 3 values (a continuous parameter, vmapped) or one by one (another key)."""
+    from debrisjax.cli._sweep_run import plan_sweep, sweep_impacts
+
+    sweep = plan_sweep(long_max_time, param, values)
+    chunks = list(sweep_impacts(sweep, chunk=3))
+    assert [start for start, _ in chunks] == list(range(0, len(values), 3))
+    x = np.concatenate([np.asarray(columns["x"]) for _, columns in chunks])
+    status = np.concatenate([np.asarray(columns["status"]) for _, columns in chunks])
+    for index, scenario in enumerate(sweep.scenarios(range(len(values)))):
+        single = scenario.simulate().impact
+        assert status[index] == int(single.status)
+        np.testing.assert_allclose(x[index], float(single.x), rtol=1e-10)
