@@ -171,4 +171,5 @@ def test_too_many_angles_refused_before_the_dense_solve():
     alpha = np.linspace(0.0, 360.0, 1441, endpoint=False)
     with pytest.raises(ValueError, match=r"1441 angles on the circle.*at most 1440"):
         dj.TabulatedAero(alpha, 0 * alpha, 1 + 0 * alpha, 0 * alpha)
-    assert dj.TabulatedAero(alpha[:-1], 0 * alpha[:-1], 1 + 0 * alpha[:-1], 0 * alpha[:-1])
+    alpha = np.linspace(0.0, 360.0, 1440, endpoint=False)
+    assert dj.TabulatedAero(alpha, 0 * alpha, 1 + 0 * alpha, 0 * alpha).knots.shape == (1440,)
