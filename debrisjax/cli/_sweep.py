@@ -1,4 +1,9 @@
-"""`debrisjax sweep CONFIG --param KEY --values V1,V2,... | --range A:B:N`: one run per value."""
+"""`debrisjax sweep CONFIG --param KEY --values V1,V2,... | --range A:B:N`: one run per value.
+
+Writes to DIR: `sweep.csv` (one row per value: the impact summary), `trajectories.png` and
+`time_histories.png` (at most 10 values evenly spaced over the sweep), `sweep_metrics.png`
+(every value), and with --all-trajectories `trajectories/trajectory_<index>.csv`. The values
+are solved in chunks (`_sweep_run`), so memory does not grow with their number."""
 
 import collections
 import copy
