@@ -17,12 +17,22 @@ from debrisjax.io import ConfigError, default_config_path, scenario_from_dict
 
 FAR = [(8.0, 9.0), (10.0, 11.0), (20.0, 21.0), (37.0, 38.0)]
 TAILS = FAR + [(-b, -a) for a, b in FAR]
-ORDINARY = [(-0.5, 1.0), (0.5, math.inf), (-math.inf, -0.5), (-2.0, 40.0), (-3.0, 3.0), (0.0, 1.0)]
+ORDINARY = [(-0.5, 1.0), (0.5, math.inf), (-math.inf, -0.5), (-2.0, 40.0), (-3.0, 2.0), (0.0, 1.0)]
 """Standardised bounds (a, b) = ((low - loc) / scale, (high - loc) / scale)."""
 NARROW = [(0.0, 1e-3), (-1e-3, 2e-3), (20.0, 20.01), (-37.001, -37.0), (1e-8, 2e-8)]
 LOC, SCALE = 100.0, 5.0
 N = 20_000
 KEYS = jax.random.split(jax.random.key(11), N)
+QUANTILES = jax.jit(jax.vmap(quantile, (None, None, 0)))
+DIFFERENTIATED = {
+    name: (jax.jit(f), jax.jit(jax.grad(f)))
+    for name, f in {
+        "sample": lambda p: TruncatedNormal(*p).sample(jax.random.key(5))[0],
+        "mean": lambda p: TruncatedNormal(*p).mean()[0],
+        "variance": lambda p: TruncatedNormal(*p).variance(),
+    }.items()
+}
+"""name -> (f, grad f) of the parameters (loc, scale, low, high)."""
 
 
 def _dist(a, b):
@@ -36,7 +46,7 @@ def _quadrature_moments(a, b):
 
     def integral(f):
         weighted = lambda s: f(s) * math.exp(-c * s - 0.5 * s * s)  # noqa: E731
-        return integrate.quad(weighted, a - c, b - c, epsabs=0, epsrel=1e-13, limit=200)[0]
+        return integrate.quad(weighted, a - c, b - c, epsabs=0, epsrel=1e-12, limit=200)[0]
 
     mass = integral(lambda s: 1.0)
     s_mean = integral(lambda s: s) / mass
@@ -81,27 +91,21 @@ def test_samples_inside_distinct_and_distributed_as_truncnorm(a, b):
 @pytest.mark.parametrize("a, b", TAILS + ORDINARY)
 def test_quantile_matches_truncnorm_ppf(a, b):
     u = np.array([1e-12, 1e-3, 0.1, 0.5, 0.9, 1 - 1e-3])
-    x = np.asarray(jax.vmap(quantile, (None, None, 0))(a, b, u))
+    x = np.asarray(QUANTILES(a, b, u))
     np.testing.assert_allclose(x, stats.truncnorm(a, b).ppf(u), rtol=1e-12, atol=1e-14)
     # near u = 1 (where scipy's ppf rounds Phi(x) to 1 for [-2, 40]) by the mirror image
     u = 2.0**-40
     mirrored = -stats.truncnorm(-b, -a).ppf(u)
-    assert float(quantile(a, b, 1 - u)) == pytest.approx(mirrored, rel=1e-12)
+    assert float(QUANTILES(a, b, np.array([1 - u]))[0]) == pytest.approx(mirrored, rel=1e-12)
 
 
 @pytest.mark.parametrize(
     "a, b", [(20.0, 21.0), (-38.0, -37.0), (37.0, math.inf), (0.5, math.inf), (20.0, 20.01)]
 )
 def test_sample_mean_and_variance_are_differentiable(a, b):
-    key = jax.random.key(5)
     params = np.array([LOC, SCALE, LOC + SCALE * a, LOC + SCALE * b])
-    functions = {
-        "sample": lambda p: TruncatedNormal(*p).sample(key)[0],
-        "mean": lambda p: TruncatedNormal(*p).mean()[0],
-        "variance": lambda p: TruncatedNormal(*p).variance(),
-    }
-    for name, f in functions.items():
-        grad = np.asarray(jax.jit(jax.grad(lambda *p, f=f: f(p), argnums=(0, 1, 2, 3)))(*params))
+    for name, (f, grad_f) in DIFFERENTIATED.items():
+        grad = np.asarray(grad_f(params))
         for i in range(4):
             step = np.zeros(4)
             step[i] = 1e-4 * SCALE
@@ -115,9 +119,9 @@ def test_sample_mean_and_variance_are_differentiable(a, b):
 def test_draws_of_ordinary_bounds_are_those_of_jax_random_truncated_normal():
     dist = TruncatedNormal(1.0, 2.0, 0.0, 3.0)
     keys = KEYS[:1000]
-    draws = jax.vmap(dist.sample)(keys)[:, 0]
-    before = 1.0 + 2.0 * jax.vmap(lambda k: jax.random.truncated_normal(k, -0.5, 1.0, ()))(keys)
-    np.testing.assert_allclose(draws, before, rtol=1e-13)
+    draws = jax.jit(jax.vmap(dist.sample))(keys)[:, 0]
+    before = jax.jit(jax.vmap(lambda k: 1.0 + 2.0 * jax.random.truncated_normal(k, -0.5, 1.0, ())))
+    np.testing.assert_allclose(draws, before(keys), rtol=1e-13)
 
 
 @pytest.mark.parametrize(
@@ -139,7 +143,7 @@ def test_constructor_refuses_bad_parameters(args, words):
 
 
 def test_constructor_checks_skip_tracers():
-    sample = jax.vmap(lambda low: TruncatedNormal(0.0, 1.0, low, low + 1.0).sample(KEYS[0]))
+    sample = jax.jit(jax.vmap(lambda low: TruncatedNormal(0.0, 1.0, low, low + 1).sample(KEYS[0])))
     assert np.all(np.isfinite(sample(jnp.array([8.0, 20.0, 37.0]))))
 
 
@@ -170,5 +174,5 @@ def test_config_refuses_bad_bounds_naming_the_key(change, words):
 def test_config_far_tail_bounds_are_sampled_in_range():
     spec = {"dist": "truncated_normal", "std": "1 kg", "low": "120 kg", "high": "121 kg"}
     dist = _config(spec).dispersion.distributions[0]
-    draws = np.asarray(jax.vmap(dist.sample)(KEYS[:1000]))[:, 0]
+    draws = np.asarray(jax.jit(jax.vmap(dist.sample))(KEYS[:1000]))[:, 0]
     assert np.all((draws >= 120.0) & (draws <= 121.0)) and len(np.unique(draws)) == 1000

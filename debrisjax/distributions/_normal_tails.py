@@ -106,9 +106,11 @@ def _excess_moments(a):
     E[X - a] = t_1 and E[(X - a)^2] = 1 - a t_1 = t_1 t_2, free of cancellation; below
     a = 3 (where it converges slowly) from lambda itself."""
     a_cf = jnp.maximum(a, _CF_START)
-    t1 = t2 = jnp.zeros_like(a_cf)
-    for k in range(_CF_TERMS, 0, -1):
-        t1, t2 = k / (a_cf + t1), t1
+
+    def term(i, t):  # (t_{k+1}, t_{k+2}) -> (t_k, t_{k+1}), k = _CF_TERMS - i
+        return (_CF_TERMS - i) / (a_cf + t[0]), t[0]
+
+    t1, t2 = jax.lax.fori_loop(0, _CF_TERMS, term, (jnp.zeros_like(a_cf), jnp.zeros_like(a_cf)))
     a_near = jnp.minimum(a, _CF_START)
     m1 = math.sqrt(2.0 / math.pi) / erfcx(a_near / _SQRT2) - a_near
     cf = a >= _CF_START
