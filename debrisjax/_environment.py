@@ -41,9 +41,9 @@ class Environment(eqx.Module):
     def ground_range(self) -> Range:
         """Valid ground altitudes: inside the atmosphere model's [z_min, z_max] [m]."""
         base = RANGES["simulation.ground_altitude"]
-        low = max(base.low, self.atmosphere.z_min)
-        high = min(base.high, self.atmosphere.z_max)
-        return Range(low, high, True, True, "m", min(max(0.0, low), high))
+        low = jnp.maximum(base.low, self.atmosphere.z_min)
+        high = jnp.minimum(base.high, self.atmosphere.z_max)
+        return Range(low, high, True, True, "m", jnp.clip(0.0, low, high))
 
     def release_range(self) -> Range:
         """Valid release altitudes: above the ground, at most the atmosphere model's z_max

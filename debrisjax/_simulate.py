@@ -82,7 +82,7 @@ def simulate(
     Concrete out-of-range inputs raise `ValueError` naming the field.
     """
     env = Environment(atmosphere, wind, gravity, ground_altitude)
-    _check_edges(initial, env, rtol, atol, max_time)
+    check_inputs(initial, env, rtol, atol, max_time)
     model.check_environment(env)  # e.g. FreefallModel refuses wind shear, non-uniform gravity
     if isinstance(solver, str) and solver.lower() == "auto":
         solver = choose_solver(model, body, initial, env)
@@ -103,9 +103,11 @@ def simulate(
     )
 
 
-def _check_edges(initial, env, rtol, atol, max_time):
-    """The concrete checks of what no constructor checked: tolerances, time span, the ground
-    and the release inside the atmosphere model, the release above the ground."""
+def check_inputs(initial, env, rtol=1e-8, atol=1e-8, max_time=3600.0) -> None:
+    """The concrete checks of what no constructor checks: tolerances, time span [s], the
+    ground and the release inside the atmosphere model, the release above the ground. Raises
+    `ValueError` naming the key, the value and the range (`debrisjax._ranges`); traced values
+    are skipped (`simulate` gives them the status "non_physical")."""
     inputs = _Inputs(None, initial, env, rtol, atol, max_time)
     ground = Checked("simulation.ground_altitude", "env.ground_altitude", env.ground_range())
     check_all(inputs, (*_TOLERANCES, ground))

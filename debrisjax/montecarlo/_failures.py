@@ -7,6 +7,7 @@ the config) or, for a non-physical draw, the offending input with its valid rang
 
 import numpy as np
 
+from .. import check_inputs
 from .._status import Status
 from ..io._parameters import build_case
 
@@ -41,8 +42,9 @@ def failure_causes(scenario, values: dict, outputs: dict) -> np.ndarray:
 
 def _cause(scenario, status: Status, values: dict, i: int) -> str:
     if status == Status.NON_PHYSICAL:
-        try:  # concrete values are checked on construction: the message names the field
-            build_case(scenario, {name: float(column[i]) for name, column in values.items()})
+        try:  # the concrete twins of the traced checks: the message names the key and range
+            case = build_case(scenario, {name: float(column[i]) for name, column in values.items()})
+            check_inputs(case.initial, case.environment, scenario.rtol, scenario.atol)
         except ValueError as exc:
             return str(exc)
     return _CAUSES[status].format(max_time=scenario.max_time, max_steps=scenario.max_steps)
