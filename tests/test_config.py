@@ -189,6 +189,10 @@ def test_relative_paths_from_the_config_folder(tmp_path):
 def test_simulation_model_and_branch(tmp_path):
     data = copy.deepcopy(DEFAULT.resolved)
     data["simulation"].update(model="freefall_third_order", branch="plus")
+    with pytest.raises(ConfigError, match="ConstantDensity only") as info:
+        scenario_from_dict(data)  # as `simulate` refuses it
+    assert info.value.key == "simulation.model"
+    data["atmosphere"] = {"model": "constant", "density": 1.2}
     scenario = scenario_from_dict(data)
     assert scenario.branch == "plus" and scenario.resolved["simulation"]["branch"] == "plus"
     assert isinstance(scenario.dynamics(), dj.ThirdOrderModel)

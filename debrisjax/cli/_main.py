@@ -34,6 +34,16 @@ _EXTRA_COMMANDS.append(importlib.import_module("._sensitivity", __package__).reg
 
 CACHE_ENV = "DEBRISJAX_CACHE_DIR"
 """Environment variable overriding the folder of the persistent compilation cache."""
+MAX_ERROR_CHARS = 500
+"""Longest `error:` line printed (a longer message is cut, ending in '...')."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser, its usage errors ending in one `error: PROG: ...` line."""
+
+    def error(self, message: str) -> typing.NoReturn:
+        self.print_usage(sys.stderr)
+        self.exit(2, f"error: {self.prog}: {message}\n")
 
 
 def _version() -> str:
@@ -46,9 +56,7 @@ def _version() -> str:
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="debrisjax", description="Simulate the tumbling fall of rocket debris."
-    )
+    parser = _Parser(prog="debrisjax", description="Simulate the tumbling fall of rocket debris.")
     parser.add_argument("--version", action="version", version=f"debrisjax {_version()}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     sim = commands.add_parser("simulate", help="simulate a scenario and write its results")
@@ -111,7 +119,11 @@ def _plain_warnings() -> None:
 
 
 def _fail(message: str) -> int:
-    print(f"error: {message}", file=sys.stderr)
+    """Print `message` as one `error:` line of at most `MAX_ERROR_CHARS`; the exit code 2."""
+    line = " ".join(message.split())
+    if len(line) > MAX_ERROR_CHARS:
+        line = line[: MAX_ERROR_CHARS - 3] + "..."
+    print(f"error: {line}", file=sys.stderr)
     return 2
 
 

@@ -9,6 +9,9 @@ from ._config import load_scenario as load_scenario
 from ._config import scenario_from_dict as scenario_from_dict
 from ._dispersion import read_dispersion as read_dispersion
 from ._errors import ConfigError as ConfigError
+from ._files import csv_rows as csv_rows
+from ._files import number_at as number_at
+from ._files import read_text as read_text
 from ._parameters import Case as Case
 from ._parameters import build_case as build_case
 from ._parameters import fixed_solver as fixed_solver

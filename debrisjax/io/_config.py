@@ -52,7 +52,8 @@ from ..distributions import Dispersion
 from ..distributions._dispersion import no_dispersion
 from ._dispersion import read_dispersion
 from ._errors import ConfigError
-from ._schema import Reader, core_errors
+from ._files import read_text
+from ._schema import MAX_DEPTH, Reader, check_depth, core_errors
 from ._sections import GRAVITY, read_atmosphere, read_body, read_initial, read_wind
 
 TOP_KEYS = ("name", "body", "initial", "atmosphere", "wind", "simulation", "dispersion", "site")
@@ -181,28 +182,34 @@ def load_scenario(path=None) -> Scenario:
 
 
 def read_toml(path: pathlib.Path) -> dict:
-    """The parsed TOML file, every failure a `ConfigError` naming the file."""
+    """The parsed TOML file (a regular file of at most `MAX_TEXT_BYTES`, nested at most
+    `MAX_DEPTH` deep), every failure a `ConfigError` naming the file."""
+    text = read_text(path, str(path))
     try:
-        with open(path, "rb") as f:
-            return tomllib.load(f)
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: config file not found") from None
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read the config file: {exc.strerror}") from None
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
-    except UnicodeDecodeError as exc:
-        raise ConfigError(f"{path}: not a UTF-8 text file: {exc}") from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise ConfigError(
+            f"{path}: invalid config: arrays or inline tables nested more than {MAX_DEPTH} "
+            "levels deep"
+        ) from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise ConfigError(f"{path}: invalid TOML: {exc}") from None
+    check_depth(data, str(path))
+    return data
 
 
 def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenario") -> Scenario:
     """A `Scenario` from a parsed config; relative file paths are taken from `base_dir`."""
     reader = Reader(pathlib.Path(base_dir))
+    check_depth(data, "config")
     reader.table(data, "", TOP_KEYS, required=("body", "initial"))
     if isinstance(data["body"], list):
         raise ConfigError(
-            f"body: the config holds a batch of {len(data['body'])} [[body]] tables; load it "
-            "with load_scenarios",
+            f"body: the config holds a batch of {len(data['body'])} [[body]] tables, and this "
+            "needs a single [body] table: run a batch with `debrisjax simulate` (Python: "
+            "debrisjax.io.load_scenarios), or give each body its own config",
             key="body",
         )
     body, body_resolved = read_body(reader, data["body"])
@@ -245,6 +252,8 @@ def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenari
         branch=sim.get("branch"),
         derived=frozenset(reader.derived),
     )
+    with core_errors("simulation.model"):  # as `simulate` does: e.g. third order needs
+        scenario.dynamics().check_environment(scenario.environment())  # constant density
     site = _read_site(reader, data["site"]) if "site" in data else None
     if site is not None:
         resolved["site"] = site

@@ -153,7 +153,9 @@ class Reader:
         if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
             huge = isinstance(value, int) and abs(value) > 10**30
             shown = f"an integer of {value.bit_length()} bits" if huge else repr(value)
-            raise ConfigError(f"{full} = {shown}: expected an integer in [{low}, {high}]", key=full)
+            raise ConfigError(
+                f"{full} = {shown}: expected an integer >= {low} and <= {high}", key=full
+            )
         return value
 
     def file(self, table: dict, path: str, key: str) -> pathlib.Path:

@@ -1,6 +1,5 @@
 """Builders of the config sections: each returns the core object and its resolved table (SI)."""
 
-import csv
 import pathlib
 
 import jax.numpy as jnp
@@ -24,6 +23,7 @@ from .. import (
 )
 from ..aero import SYMMETRIES
 from ._errors import ConfigError
+from ._files import csv_rows, number_at, read_text
 from ._schema import REQUIRED, Reader, core_errors
 
 BODY_KEYS = (
@@ -81,6 +81,7 @@ def read_body(reader: Reader, data) -> tuple[Body, dict]:
         for key, value in [("reference_area", area), ("inertia", inertia)]
         if value is None
     )
+    _check_body(mass, length, radius, area, inertia, d)
     aero, aero_resolved = read_aero(reader, t["aero"], d, length)
     with core_errors("body"):
         body = Body(
@@ -104,6 +105,38 @@ def read_body(reader: Reader, data) -> tuple[Body, dict]:
         "aero": aero_resolved,
     }
     return body, resolved
+
+
+_DEFAULTS = {
+    "body.reference_area": ("body.radius", "pi r^2 from body.radius"),
+    "body.inertia": ("body.mass", "m (3 r^2 + l^2) / 12 from body.mass, length and radius"),
+}
+"""Key of a default body value -> (the key it is blamed on, how it is derived)."""
+
+
+def _check_body(mass, length, radius, area, inertia, d) -> None:
+    """The checks of `Body` on its own values, before [body.aero] is read (CM_alpha may be
+    derived from body.length); a default reference area or inertia out of its range is
+    reported on the value it came from."""
+    given = {"body.reference_area": area, "body.inertia": inertia}
+    try:
+        with core_errors("body"):
+            Body(
+                *(mass, length, radius, ConstantDragAero(1.0)),
+                reference_area=area,
+                inertia=inertia,
+                cp_cm_distance=0.0 if d is None else d,
+            )
+    except ConfigError as exc:
+        if exc.key not in _DEFAULTS or given[exc.key] is not None:
+            raise
+        source, how = _DEFAULTS[exc.key]
+        value = {"body.radius": radius, "body.mass": mass}[source]
+        raise ConfigError(
+            f"{source} = {value!r} gives a default {exc.key} ({how}) out of its range: {exc}; "
+            f"give {exc.key} explicitly",
+            key=source,
+        ) from exc
 
 
 def with_preset(data: dict) -> dict:
@@ -246,26 +279,18 @@ def read_wind(reader: Reader, data):
 
 def read_profile_csv(path: pathlib.Path, raw: str) -> tuple[np.ndarray, np.ndarray]:
     """Columns `altitude` [m] and `speed` [m/s] of a wind-profile CSV ('#' lines skipped)."""
-    where = f"wind.profile = {raw!r}: {path}"
-    lines = [
-        (n, line)
-        for n, line in enumerate(path.read_text().splitlines(), start=1)
-        if line.strip() and not line.lstrip().startswith("#")
-    ]
-    rows = list(csv.reader(line for _, line in lines))
-    header = [name.strip() for name in rows[0]] if rows else []
-    if "altitude" not in header or "speed" not in header:
+    where, key = f"wind.profile = {raw!r}: {path}", "wind.profile"
+    rows = csv_rows(read_text(path, where, key), where, key)
+    header = [name.strip() for name in rows[0][1]] if rows else []
+    missing = [name for name in ("altitude", "speed") if name not in header]
+    if missing:
         raise ConfigError(
-            f"{where}: header row must name the columns altitude, speed (got {header})",
-            key="wind.profile",
+            f"{where}: the header row must name the columns altitude and speed (missing: "
+            f"{', '.join(missing)})",
+            key=key,
         )
-    columns = {name: [] for name in ("altitude", "speed")}
-    for (number, _), row in zip(lines[1:], rows[1:], strict=True):
-        for name in columns:
-            try:
-                columns[name].append(float(row[header.index(name)]))
-            except (ValueError, IndexError):
-                raise ConfigError(
-                    f"{where}: line {number}: {name} is not a number: {row}", key="wind.profile"
-                ) from None
-    return np.asarray(columns["altitude"]), np.asarray(columns["speed"])
+    columns = [
+        np.array([number_at(row, header.index(name), name, where, key) for row in rows[1:]])
+        for name in ("altitude", "speed")
+    ]
+    return columns[0], columns[1]

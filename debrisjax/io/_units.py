@@ -9,6 +9,7 @@ import functools
 import math
 import os
 import pathlib
+import re
 import tokenize
 from typing import NamedTuple
 
@@ -68,6 +69,19 @@ _PARSE_ERRORS = (
 )  # fmt: skip
 
 
+MAX_QUANTITY_CHARS = 200
+"""Longest quantity string parsed: pint's parser takes time quadratic in the length."""
+_INTEGER = re.compile(r"(?<![\w.])(?<![eE][-+])(\d[\d_]*)(?![\w.])")
+"""An integer literal (not part of a float, a name or an exponent of a float)."""
+
+
+def _with_float_literals(text: str) -> str:
+    """`text` with every integer literal written as a float ("10 km" -> "10.0 km"): pint
+    computes powers of integers exactly, so "10**10**10 kg" would never end; powers of floats
+    overflow at once."""
+    return _INTEGER.sub(r"\1.0", text)
+
+
 def allowed(dimension: str) -> str:
     """What a value of `dimension` may look like, for error messages."""
     dim = DIMENSIONS[dimension]
@@ -79,8 +93,9 @@ def allowed(dimension: str) -> str:
 def parse_quantity(value, dimension: str, key: str) -> float:
     """The SI magnitude of a config value of the given `dimension` (a key of `DIMENSIONS`).
 
-    `value` is a number (already SI) or a string with units. Raises `ConfigError` naming `key`
-    for bools, non-numbers, unparseable strings, wrong dimensions and NaN/inf.
+    `value` is a number (already SI) or a string with units of at most `MAX_QUANTITY_CHARS`
+    characters. Raises `ConfigError` naming `key` for bools, non-numbers, unparseable or
+    too long strings, wrong dimensions and NaN/inf.
     """
     if dimension not in DIMENSIONS:
         raise KeyError(f"unknown dimension {dimension!r}; expected one of {sorted(DIMENSIONS)}")
@@ -89,10 +104,19 @@ def parse_quantity(value, dimension: str, key: str) -> float:
     if isinstance(value, bool):
         raise fail
     if isinstance(value, int | float):
-        magnitude = float(value)
-    elif isinstance(value, str):
         try:
-            base = registry().Quantity(value.strip()).to_base_units()
+            magnitude = float(value)
+        except OverflowError:  # an integer beyond the float range
+            magnitude = math.inf
+    elif isinstance(value, str):
+        if len(value) > MAX_QUANTITY_CHARS:
+            raise ConfigError(
+                f"{key} = {value[:40]!r}... ({len(value)} characters): a quantity may have at "
+                f"most {MAX_QUANTITY_CHARS} characters; {allowed(dimension)}",
+                key=key,
+            )
+        try:
+            base = registry().Quantity(_with_float_literals(value.strip())).to_base_units()
             units = {name: power for name, power in base.unit_items()}
             magnitude = float(base.magnitude)
         except _PARSE_ERRORS:

@@ -6,6 +6,7 @@ run the same program as a single process (x64 from importing debrisjax, the driv
 EQX_ON_ERROR through a worker plugin), so the results are bitwise identical.
 """
 
+import asyncio
 import contextlib
 import logging
 
@@ -13,6 +14,9 @@ from dask.distributed import Client, LocalCluster, WorkerPlugin, as_completed
 
 from ..io import ConfigError
 from ._chunk import ChunkJob
+
+CONNECT_TIMEOUT_S = 10
+"""Longest wait for an existing Dask scheduler to answer [s]."""
 
 
 def runtime_settings() -> dict:
@@ -55,18 +59,46 @@ def solve_chunk_task(job: ChunkJob, index: int) -> dict:
     return job.solve(index, job.solver())
 
 
+def _handshake_problem(address: str) -> str:
+    """Why a Dask comm handshake with `address` does not complete within `CONNECT_TIMEOUT_S`
+    ("" if it does). `Client` itself waits for the handshake without a time limit and reads
+    any service's first bytes as a frame length: a service that never answers hangs it, one
+    that answers garbage makes it allocate exabytes."""
+    from distributed.comm import connect
+
+    async def handshake():
+        comm = await asyncio.wait_for(
+            connect(address, timeout=CONNECT_TIMEOUT_S), CONNECT_TIMEOUT_S
+        )
+        await comm.close()
+
+    try:
+        asyncio.run(handshake())
+    except TimeoutError:
+        return f"no Dask handshake within {CONNECT_TIMEOUT_S} s"
+    except OSError as exc:
+        return str(exc)
+    except Exception as exc:  # noqa: BLE001  (whatever a non-Dask service makes it raise)
+        return f"not a Dask scheduler: {type(exc).__name__}: {exc}"
+    return ""
+
+
 @contextlib.contextmanager
 def dask_client(workers: int | None = None, scheduler: str | None = None):
     """A `dask.distributed.Client` of `workers` local worker processes (one thread each) or
     of the scheduler at address `scheduler` ("tcp://host:port"); closed on exit."""
     if scheduler is not None:
-        try:
-            client = Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError, ValueError) as exc:
+        problem = _handshake_problem(scheduler)
+        if not problem:
+            try:
+                client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S}s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                problem = str(exc)
+        if problem:
             raise ConfigError(
-                f"scheduler = {scheduler!r}: cannot connect to a Dask scheduler there ({exc})",
+                f"scheduler = {scheduler!r}: cannot connect to a Dask scheduler there ({problem})",
                 key="scheduler",
-            ) from None
+            )
         with client:
             yield client
         return

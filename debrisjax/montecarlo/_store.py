@@ -19,6 +19,7 @@ import importlib.metadata
 import io
 import json
 import pathlib
+import re
 
 import numpy as np
 import pyarrow as pa
@@ -33,6 +34,9 @@ TABLE = "samples"
 """Folder of the chunk files: the table named `samples`."""
 FORMAT = 1
 """Version of the folder layout and manifest."""
+_CHUNK_ENTRY = {"index": int, "file": str, "rows": int, "sha256": str}
+"""The keys of a manifest's chunk entry and their JSON types."""
+_CHUNK_FILE = re.compile(r"chunk-\d{6}\.parquet")
 _PACKAGES = ("debrisjax", "jax", "jaxlib", "diffrax", "equinox", "numpy", "pyarrow")
 
 
@@ -162,13 +166,34 @@ def read_manifest(out) -> dict:
         manifest = json.loads(path.read_text())
     except FileNotFoundError:
         raise ConfigError(f"{path}: no Monte Carlo run here (manifest not found)") from None
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, RecursionError) as exc:
         raise ConfigError(
             f"{path}: unreadable manifest ({exc}); remove the folder or choose another"
         ) from None
     if not isinstance(manifest, dict) or manifest.get("format") != FORMAT:
         raise ConfigError(f"{path}: not a manifest of format {FORMAT}")
+    problem = _manifest_problem(manifest)
+    if problem:
+        raise ConfigError(
+            f"{path}: damaged manifest: {problem}; remove the folder or choose another"
+        )
     return manifest
+
+
+def _manifest_problem(manifest: dict) -> str:
+    """What is missing or malformed in a parsed manifest, or ""."""
+    if not isinstance(manifest.get("identity"), dict):
+        return "identity is missing or not an object"
+    if not isinstance(manifest.get("chunks"), list):
+        return "chunks is missing or not a list"
+    for number, entry in enumerate(manifest["chunks"]):
+        entry = entry if isinstance(entry, dict) else {}
+        bad = [key for key, kind in _CHUNK_ENTRY.items() if not isinstance(entry.get(key), kind)]
+        if bad:
+            return f"chunks[{number}] lacks a valid {', '.join(bad)}"
+        if not _CHUNK_FILE.fullmatch(entry["file"]):
+            return f"chunks[{number}].file is not a chunk file name (chunk-NNNNNN.parquet)"
+    return ""
 
 
 def read_samples(out, columns: list[str] | None = None) -> pa.Table:
