@@ -257,6 +257,7 @@ CASES = [
     ("analytic-ussa76", "analytic", DEFAULT, [], "atmosphere.model"),
     ("presets-extra", "presets", None, ["--bogus"], "--bogus"),
     ("safety-samples-one", "safety-area", SAFETY, ["--samples", "1"], "--samples"),
+    ("safety-samples-huge", "safety-area", SAFETY, ["--samples", "1000000000000"], "memory"),
     ("safety-traj-quote", "safety-area",
      edit(SAFETY, (repr(str(EXAMPLES / "launch_trajectory.csv")), '"traj_quote.csv"')), [],
      "launch.trajectory"),

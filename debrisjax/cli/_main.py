@@ -143,6 +143,8 @@ def main(argv: list[str] | None = None) -> int:
         return _fail(str(exc))
     except (FileNotFoundError, tomllib.TOMLDecodeError, ValueError) as exc:
         return _fail(str(exc))
+    except MemoryError as exc:  # e.g. numpy refusing a huge array for a huge --samples
+        return _fail(f"not enough memory for this run ({exc}); ask for less work")
     except FigureError as exc:  # the other results are written by then
         print(exc.details, file=sys.stderr)
         return _fail(f"the figures were not drawn: {exc} (the figure process's report is above)")
