@@ -32,7 +32,9 @@ def register(commands) -> None:
     )
     values = parser.add_mutually_exclusive_group(required=True)
     values.add_argument(
-        "--values", metavar="V,...", help='comma-separated values, units allowed: "5 km,10 km"'
+        "--values",
+        metavar="V,...",
+        help='comma-separated values, units allowed: "5 km,10 km"; negative ones too: -1,0.4',
     )
     values.add_argument(
         "--range", metavar="A:B:N", help='N evenly spaced values from A to B, e.g. "5 km:10 km:6"'
