@@ -23,6 +23,7 @@ from ._results import Flight as Flight  # noqa: E402
 from ._results import Impact as Impact  # noqa: E402
 from ._results import Trajectory as Trajectory  # noqa: E402
 from ._results import impact_summary as impact_summary  # noqa: E402
+from ._results import invalid_input_key as invalid_input_key  # noqa: E402
 from ._results import regime as regime  # noqa: E402
 from ._simulate import check_inputs as check_inputs  # noqa: E402
 from ._simulate import simulate as simulate  # noqa: E402

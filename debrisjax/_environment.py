@@ -28,14 +28,14 @@ class Environment(eqx.Module):
         check_all(self, (_GROUND,))
 
     def checked_fields(self) -> tuple[Checked, ...]:
-        """Every checked input of the environment (`debrisjax._ranges`), the ground's place
-        inside the atmosphere model's altitude range included."""
+        """Every checked input of the environment (`debrisjax._ranges`) in the order the
+        constructors check them; the ground's place in the atmosphere model is
+        `ground_range`."""
         return (
-            _GROUND,
-            Checked("simulation.ground_altitude", "ground_altitude", self.ground_range()),
             *under("atmosphere", self.atmosphere.checked_fields()),
             *under("wind", self.wind.checked_fields()),
             *under("gravity", self.gravity.checked_fields()),
+            _GROUND,
         )
 
     def ground_range(self) -> Range:

@@ -70,7 +70,7 @@ RANGES: Mapping[str, Range] = {
     "body.mass": _positive(1e8, "kg", low=1e-6),
     "body.length": _positive(1e3, "m", low=1e-4),
     "body.radius": _positive(1e3, "m", low=1e-4),
-    "body.reference_area": _positive(1e6, "m^2", low=1e-8),
+    "body.reference_area": _positive(1e7, "m^2", low=1e-8),
     "body.inertia": _positive(1e16, "kg m^2", low=1e-18),
     "body.cp_cm_distance": Range(-1e3, 1e3, True, True, "m", 0.0),
     "body.aero.CD0": _non_negative(high=1e3),

@@ -108,9 +108,7 @@ def check_inputs(initial, env, rtol=1e-8, atol=1e-8, max_time=3600.0) -> None:
     ground and the release inside the atmosphere model, the release above the ground. Raises
     `ValueError` naming the key, the value and the range (`debrisjax._ranges`); traced values
     are skipped (`simulate` gives them the status "non_physical")."""
-    inputs = _Inputs(None, initial, env, rtol, atol, max_time)
-    ground = Checked("simulation.ground_altitude", "env.ground_altitude", env.ground_range())
-    check_all(inputs, (*_TOLERANCES, ground))
+    check_all(_Inputs(None, initial, env, rtol, atol, max_time), _edge_fields(env))
     if is_concrete(env.ground_altitude):
         check("initial.altitude", initial.altitude, env.release_range())
 
@@ -126,11 +124,15 @@ class _Inputs(eqx.Module):
     max_time: Array
 
 
-_TOLERANCES = (
-    Checked("simulation.rtol", "rtol"),
-    Checked("simulation.atol", "atol"),
-    Checked("simulation.max_time", "max_time"),
-)
+def _edge_fields(env) -> tuple[Checked, ...]:
+    """The checked inputs of `_Inputs` that no constructor checks, but for the release
+    altitude (whose range depends on the ground's value)."""
+    return (
+        Checked("simulation.rtol", "rtol"),
+        Checked("simulation.atol", "atol"),
+        Checked("simulation.max_time", "max_time"),
+        Checked("simulation.ground_altitude", "env.ground_altitude", env.ground_range()),
+    )
 
 
 def _validated(inputs: _Inputs):
@@ -140,7 +142,7 @@ def _validated(inputs: _Inputs):
         under("body", inputs.body.checked_fields())
         + under("initial", inputs.initial.checked_fields())
         + under("env", inputs.env.checked_fields())
-        + _TOLERANCES
+        + _edge_fields(inputs.env)
     )
     code, _ = first_invalid(inputs, fields)
     inputs = sanitized(inputs, fields)
@@ -288,7 +290,19 @@ def _flight(body, initial, env, model, times, y0, ends: _SolveEnds, invalid):
     trajectory = None
     if times is not None:
         trajectory = _trajectory(times, ends.samples, t_final, y_final, initial, observe)
-    return Flight(impact=impact, trajectory=trajectory)
+    return _blank_if_invalid(Flight(impact=impact, trajectory=trajectory), invalid)
+
+
+def _blank_if_invalid(flight: Flight, invalid) -> Flight:
+    """NaN in every float output of a fall with an invalid input (computed from stand-ins).
+    `jnp.where`, so no cotangent reaches the stand-ins' computation."""
+
+    def blank(leaf):
+        if jnp.issubdtype(leaf.dtype, jnp.floating):
+            return jnp.where(invalid < 0, leaf, jnp.nan)
+        return leaf
+
+    return jax.tree_util.tree_map(blank, flight)
 
 
 def _trajectory(times, samples, t_final, y_final, initial, observe):

@@ -70,8 +70,11 @@ def _fields(inputs):
         under("body", inputs.body.checked_fields())
         + under("initial", inputs.initial.checked_fields())
         + under("env", inputs.env.checked_fields())
-        + (Checked("initial.altitude", "initial.altitude", release),)
         + tuple(Checked(f"simulation.{name}", name) for name in ("rtol", "atol", "max_time"))
+        + (
+            Checked("simulation.ground_altitude", "env.ground_altitude", inputs.env.ground_range()),
+            Checked("initial.altitude", "initial.altitude", release),
+        )
     )
 
 

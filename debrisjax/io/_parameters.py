@@ -27,11 +27,14 @@ from .. import (
     default_pitch_inertia,
     simulate,
 )
+from .._ranges import check
 from .._solver_choice import choose_solver
 from ._errors import ConfigError
 from ._schema import suggestion
 from ._sections import AERO_KEYS, INITIAL_KEYS, build_atmosphere
 
+_BODY_KEYS = ("mass", "length", "radius", "reference_area", "inertia", "cp_cm_distance")
+"""The continuous [body] keys, in the order `Body` checks them."""
 _AERO_CLASSES = {"full_circle": FullCircleAero, "linear": LinearAero, "constant": ConstantDragAero}
 
 
@@ -48,10 +51,7 @@ def parameters(scenario) -> dict[str, float]:
     (body, body.aero, initial, atmosphere, wind, ground altitude). Units: `scenario.units`."""
     r = scenario.resolved
     body, aero = r["body"], r["body"]["aero"]
-    out = {
-        f"body.{key}": body[key]
-        for key in ("mass", "length", "radius", "reference_area", "inertia", "cp_cm_distance")
-    }
+    out = {f"body.{key}": body[key] for key in _BODY_KEYS}
     out.update(
         {f"body.aero.{key}": aero[key] for key in AERO_KEYS[aero["model"]] if key != "table"}
     )
@@ -86,6 +86,9 @@ def build_case(scenario, values: Mapping[str, object] | None = None) -> Case:
     p = {**parameters(scenario), **values}
     derived = scenario.derived - set(values)
     g = lambda key: p[key]  # noqa: E731
+    for key in _BODY_KEYS:  # before anything is derived from them (no overflow, no 1/0)
+        if f"body.{key}" not in derived:
+            check(f"body.{key}", g(f"body.{key}"))
     if "body.reference_area" in derived:
         p["body.reference_area"] = math.pi * g("body.radius") ** 2
     if "body.inertia" in derived:
