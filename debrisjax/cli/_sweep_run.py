@@ -1,7 +1,7 @@
 """The solves of a sweep in memory bounded by the work, not by the number of values: the
 impact of every value in fixed-width compiled blocks, one chunk of values at a time, and
 trajectories only of the values asked for, each sampled up to its own impact
-(docs/model.md, "Sweeps and batches")."""
+(docs/model.md section 8)."""
 
 import dataclasses
 import pathlib

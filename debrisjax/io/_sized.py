@@ -1,5 +1,5 @@
 """Trajectories sized by the fall, not by max_time: the output times of a scenario up to its
-impact, found by a first solve without saved samples (docs/model.md, "Sweeps and batches")."""
+impact, found by a first solve without saved samples (docs/model.md section 8)."""
 
 import math
 
