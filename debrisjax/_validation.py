@@ -1,8 +1,9 @@
 """Checks of user-supplied values that name the field, the value and the valid range.
 
-Checks run only on concrete values (Python or NumPy numbers). Under `jax.jit`, `jax.vmap` or
-`jax.grad` the values are tracers and the checks are skipped: traced inputs are judged by
-`is_physical` predicates that the solver turns into a "non_physical" status instead.
+`check_range` is for arguments that are not inputs of a fall (e.g. a footprint's contour
+levels); the inputs of a fall have their ranges in `debrisjax._ranges`, read by the concrete
+checks and by the solver's traced check alike. Checks run only on concrete values (Python or
+NumPy numbers); under `jax.jit`, `jax.vmap` or `jax.grad` the values are tracers and skipped.
 """
 
 import math

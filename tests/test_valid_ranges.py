@@ -245,3 +245,34 @@ def test_leaving_the_atmosphere_is_out_of_atmosphere_with_the_true_apogee(gravit
         assert math.isinf(float(impact.apogee))
     else:
         assert float(impact.apogee) == pytest.approx(apogee, rel=1e-6)
+
+
+def test_footprint_draws_outside_the_ranges_are_non_physical():
+    """The issue's case: CD0 ~ N(0.4, 0.5), release speed and altitude drawn across zero.
+    No draw below a bound is counted as an impact; its failure names the key and the range."""
+    from debrisjax.montecarlo import ChunkJob
+
+    examples = pathlib.Path(dj.__file__).parent / "examples"
+    config = copy.deepcopy(load_scenario(examples / "footprint.toml").resolved)
+    config["dispersion"] = {
+        "body.aero.CD0": {"dist": "normal", "std": 0.5},
+        "initial.speed": {"dist": "normal", "std": "400 m/s"},
+        "initial.altitude": {"dist": "normal", "std": "8 km"},
+    }
+    scenario = scenario_from_dict(config, examples)
+    job = ChunkJob(scenario, 1, 128, 128, 64, "test")
+    columns = job.solve(0, job.solver())
+    bad = {
+        "body.aero.CD0": columns["body.aero.CD0"] < 0,
+        "initial.speed": columns["initial.speed"] < 0,
+        "initial.altitude": columns["initial.altitude"] <= 0,
+    }
+    assert all(mask.any() for mask in bad.values())  # the draw reaches every bound
+    for key, mask in bad.items():
+        assert np.all(columns["status"][mask] == "non_physical"), key
+    first = np.select(list(bad.values()), list(bad), default="")
+    for lane in np.flatnonzero(first != ""):
+        assert columns["failure"][lane].startswith(f"non_physical: {first[lane]} = ")
+        assert "is not valid: must be a finite number in" in columns["failure"][lane]
+    good = ~np.any(list(bad.values()), axis=0)
+    assert np.all(columns["status"][good] == "impact")

@@ -5,6 +5,7 @@ import jax.numpy as jnp
 from jaxtyping import Array
 
 from .._body import aerodynamic_constants
+from .._ranges import check
 from .._validation import check_range, is_concrete
 from ..aero import FullCircleAero, LinearAero
 from ..atmosphere import AbstractAtmosphere, ConstantDensity
@@ -44,13 +45,16 @@ class SmallAngleParameters(eqx.Module):
     def __check_init__(self):
         check_range("k", self.k, low=0.0, unit="1/m")
         check_range("qa", self.qa, low=0.0, low_inclusive=True, unit="1/m^2")
-        check_range("body.aero.CD0", self.CD0, low=0.0)
-        check_range("body.aero.CL_alpha", self.CL_alpha, unit="1/rad")
-        check_range("body.aero.CM_alpha", self.CM_alpha, unit="1/rad")
-        check_range("initial.speed", self.V0, low=0.0, unit="m/s")
-        check_range("initial.flight_path_angle", self.gamma0, unit="rad")
-        check_range("initial.angle_of_attack", self.alpha0, unit="rad")
-        check_range("initial.pitch_rate", self.omega0, unit="rad/s")
+        for key, value in [
+            ("body.aero.CD0", self.CD0),
+            ("body.aero.CL_alpha", self.CL_alpha),
+            ("body.aero.CM_alpha", self.CM_alpha),
+            ("initial.speed", self.V0),
+            ("initial.flight_path_angle", self.gamma0),
+            ("initial.angle_of_attack", self.alpha0),
+            ("initial.pitch_rate", self.omega0),
+        ]:
+            check(key, value)
 
     @classmethod
     def from_body(
@@ -83,7 +87,7 @@ class SmallAngleParameters(eqx.Module):
                 f"body.aero.CMq = {float(aero.CMq)!r}: the small-angle solution assumes C_Mq = 0; "
                 "pass ignore_damping=True to drop the pitch damping"
             )
-        check_range("atmosphere.density", rho, low=0.0, unit="kg/m^3")
+        check("atmosphere.density", rho)
         rho = _as_float(rho)
         k, qa = aerodynamic_constants(body, rho)
         return cls(
