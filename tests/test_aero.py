@@ -99,7 +99,7 @@ def test_from_cp_cm_distance_stability():
     dCM = jax.grad(_components(model, 2))
     assert dCM(0.0) < 0.0
     assert dCM(math.pi) > 0.0
-    with pytest.raises(ValueError, match="body.aero.length"):
+    with pytest.raises(ValueError, match="body.length"):
         FullCircleAero.from_cp_cm_distance(0.3, 2.0, 10.0, cp_cm_distance=0.5, length=0.0)
 
 

@@ -8,6 +8,7 @@ import jax.numpy as jnp
 import numpy as np
 from jaxtyping import Array, ArrayLike, Float
 
+from .._ranges import Checked, check_all
 from .._validation import check_range, is_concrete
 from ._abstract import AbstractAero
 from ._spline import evaluate, periodic_spline
@@ -77,7 +78,10 @@ class TabulatedAero(AbstractAero):
         self.CMq = CMq
 
     def __check_init__(self):
-        check_range("body.aero.CMq", self.CMq, high=0.0)
+        check_all(self, self.checked_fields())
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        return (Checked("body.aero.CMq", "CMq"), Checked("body.aero.table", "coeffs"))
 
     @classmethod
     def from_csv(

@@ -48,6 +48,7 @@ from .. import (
     InitialConditions,
     simulate,
 )
+from .._ranges import check
 from ..distributions import Dispersion
 from ..distributions._dispersion import no_dispersion
 from ._dispersion import read_dispersion
@@ -302,14 +303,12 @@ def read_simulation(reader: Reader, data, where: str = "simulation") -> dict:
         "ground_altitude": reader.quantity(t, p, "ground_altitude", "length", 0.0),
         "max_steps": reader.integer(t, p, "max_steps", 65536),
     }
-    for key, high in [("rtol", 1.0), ("atol", float("inf"))]:
-        if not 0.0 < sim[key] <= high:
-            raise ConfigError(
-                f"{p}.{key} = {sim[key]!r}: must be in (0, {high:g}]", key=f"{p}.{key}"
-            )
-    for key in ("max_time", "output_step"):
-        if sim[key] <= 0.0:
-            raise ConfigError(f"{p}.{key} = {sim[key]!r} s: must be positive", key=f"{p}.{key}")
+    for key in ("rtol", "atol", "max_time", "output_step"):
+        try:
+            check(f"simulation.{key}", sim[key])
+        except ValueError as exc:
+            message = str(exc).replace("simulation.", f"{p}.", 1)
+            raise ConfigError(message, key=f"{p}.{key}") from None
     if sim["max_time"] / sim["output_step"] + 1 > MAX_OUTPUT_SAMPLES:
         raise ConfigError(
             f"simulation.output_step = {sim['output_step']!r} s: gives more than "
@@ -334,14 +333,16 @@ def _read_branch(reader: Reader, t: dict) -> dict:
 
 
 def _check_altitudes(atmosphere, altitude: float, ground: float) -> None:
-    """The release and the ground must lie inside the atmosphere, the release above ground."""
+    """The ground must lie inside the atmosphere model, the release above the ground and
+    inside the model (the ranges of `Environment`, which the solver also applies)."""
     with core_errors("simulation.ground_altitude"):
-        atmosphere.check_altitude(ground, "simulation.ground_altitude")
-    with core_errors("initial.altitude"):
-        atmosphere.check_altitude(altitude, "initial.altitude")
-    if not altitude > ground:
+        env = Environment(atmosphere, ground_altitude=ground)
+        check("simulation.ground_altitude", ground, env.ground_range())
+    try:
+        check("initial.altitude", altitude, env.release_range())
+    except ValueError as exc:
         raise ConfigError(
-            f"initial.altitude = {altitude!r} m: must be above simulation.ground_altitude = "
-            f"{ground!r} m",
+            f"{exc} (above simulation.ground_altitude = {ground!r} m, at most the atmosphere "
+            f"model's top)",
             key="initial.altitude",
-        )
+        ) from None

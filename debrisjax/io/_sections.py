@@ -21,6 +21,7 @@ from .. import (
     ScaledAtmosphere,
     TabulatedAero,
 )
+from .._ranges import check
 from ..aero import SYMMETRIES
 from ._errors import ConfigError
 from ._files import csv_rows, number_at, read_text
@@ -236,13 +237,8 @@ def read_atmosphere(reader: Reader, data):
         key: reader.quantity(t, "atmosphere", key, dims[key], defaults.get(key, REQUIRED))
         for key in keys
     }
-    if not values["density_scale"] > 0.0:
-        raise ConfigError(
-            f"atmosphere.density_scale = {values['density_scale']!r}: must be positive "
-            "(1 is the model's own density)",
-            key="atmosphere.density_scale",
-        )
     with core_errors("atmosphere"):
+        check("atmosphere.density_scale", values["density_scale"])
         atmosphere = build_atmosphere(model, values)
     return atmosphere, {"model": model, **values}
 
