@@ -9,7 +9,7 @@ import numpy as np
 from jaxtyping import Array, ArrayLike, Float
 
 from .._ranges import Checked, check_all
-from .._validation import check_range, is_concrete
+from .._validation import is_concrete
 from ._abstract import AbstractAero
 from ._spline import evaluate, periodic_spline
 from ._table_checks import check_spline_drag, check_symmetry, full_circle, mirror
