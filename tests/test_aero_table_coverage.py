@@ -173,3 +173,12 @@ def test_too_many_angles_refused_before_the_dense_solve():
         dj.TabulatedAero(alpha, 0 * alpha, 1 + 0 * alpha, 0 * alpha)
     alpha = np.linspace(0.0, 360.0, 1440, endpoint=False)
     assert dj.TabulatedAero(alpha, 0 * alpha, 1 + 0 * alpha, 0 * alpha).knots.shape == (1440,)
+
+
+def test_open_quote_names_the_row_not_zip(tmp_path):
+    """An unterminated quote is one bad row (csv would otherwise run it into later lines)."""
+    path = tmp_path / "quote.csv"
+    path.write_text('alpha_deg,CL,CD,CM\n0,0,0.5,0\n"90,0.5,1.0,0.1\n180,0,0.5,0\n270,0,1,0\n')
+    with pytest.raises(ValueError, match=r"row 2 \(line 3\) has 1 fields") as info:
+        dj.TabulatedAero.from_csv(path)
+    assert "zip" not in str(info.value)

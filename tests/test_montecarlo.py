@@ -211,9 +211,9 @@ def test_failed_samples_are_recorded_and_the_run_completes(tmp_path, capsys):
     assert bad_mass.sum() > 0 and cut.sum() > 0
     assert summary["failed"] == bad_mass.sum() + cut.sum() == (columns["failure"] != "").sum()
     assert summary["status_counts"]["max_steps"] == cut.sum()
-    assert np.all(columns["body.mass"][bad_mass] <= 0)  # the failed sample's inputs are kept
+    assert np.all(columns["body.mass"][bad_mass] < 1e-6)  # the failed sample's inputs are kept
     for cause in columns["failure"][bad_mass]:
-        assert cause.startswith("non_physical: body.mass = -") and "(0, inf) kg" in cause
+        assert cause.startswith("non_physical: body.mass = -") and "[1e-06, 1e+08] kg" in cause
     assert all("simulation.max_steps = 64" in cause for cause in columns["failure"][cut])
     footprint = json.loads((out / "footprint.json").read_text())
     assert footprint["samples_used"] == (columns["status"] == "impact").sum()

@@ -372,11 +372,11 @@ def _set(data: dict, path: list, value):
         (["safety", "sample"], 3, "safety.sample", "did you mean 'samples'"),
         (["launch", "gravity_turn"], {}, "launch", "exactly one"),
         (["population"], {"strip": "nowhere.csv"}, "population.strip", "not found"),
-        (["simulation", "rtol"], 2.0, "simulation.rtol", "(0, 1]"),
+        (["simulation", "rtol"], 2.0, "simulation.rtol", "[1e-14, 0.01]"),
         (["fragment", 1, "solver"], "rodas", "fragment[1].solver",
          "= 'rodas': expected one of 'tsit5', 'dopri5', 'dopri8', 'kvaerno3', 'kvaerno4', "
          "'kvaerno5', 'ros23', 'rodas5p', 'auto' (did you mean 'rodas5p'?)"),
-        (["fragment", 0, "rtol"], 0.0, "fragment[0].rtol", "(0, 1]"),
+        (["fragment", 0, "rtol"], 0.0, "fragment[0].rtol", "[1e-14, 0.01]"),
         (["fragment", 0, "atol"], "1 m", "fragment[0].atol", "dimensionless"),
         (["fragment", 0, "max_steps"], 0, "fragment[0].max_steps", "integer >= 1"),
     ],

@@ -24,10 +24,7 @@ def read_table_csv(path) -> tuple[dict, Callable[[int], str]]:
     ]
     if not lines:
         raise ValueError(f"{path}: no header row (expected columns {', '.join(COLUMNS)})")
-    try:
-        rows = list(csv.reader(line for _, line in lines))
-    except csv.Error as exc:
-        raise ValueError(f"{path}: not a CSV table ({exc})") from None
+    rows = [_cells(path, number, line) for number, line in lines]  # one line, one row
     header = [name.strip() for name in rows[0]]
     missing = [name for name in COLUMNS if header.count(name) != 1]
     if missing:
@@ -52,6 +49,14 @@ def read_table_csv(path) -> tuple[dict, Callable[[int], str]]:
                 ) from None
     columns = {name: np.asarray(v, dtype=float) for name, v in data.items()}
     return columns, lambda i: f"row {i + 1} (line {numbers[i]})"
+
+
+def _cells(path: pathlib.Path, number: int, line: str) -> list[str]:
+    """The cells of one CSV line (an open quote does not run on into the next line)."""
+    try:
+        return next(csv.reader([line]))
+    except csv.Error as exc:
+        raise ValueError(f"{path}: line {number}: not a CSV row ({exc})") from None
 
 
 def _text(path: pathlib.Path) -> str:
