@@ -405,6 +405,7 @@ def test_scheduler_that_is_not_dask_fails_within_30_s(folder, answer):
     result = run_cli([*args, "--scheduler", f"tcp://127.0.0.1:{port}"], folder)
     assert result.returncode == 2
     check_stderr(result.stderr, "scheduler")
+    assert not list(folder.rglob("manifest.json"))  # nothing stored: a rerun needs no --resume
 
 
 @pytest.mark.parametrize(

@@ -1,6 +1,7 @@
 """`run_footprint`: a resumable, distributable Monte Carlo run of a dispersed scenario."""
 
 import collections
+import contextlib
 import json
 import pathlib
 import time
@@ -63,10 +64,35 @@ def run_footprint(
             key="dispersion",
         )
     out = writable_folder(out, "out")
+    with _cluster(workers, scheduler) as client:  # connect first: a bad scheduler writes nothing
+        store, computed, elapsed = _run_chunks(
+            scenario, out, seed, samples, chunk, lanes, resume, progress, client
+        )
+    summary = {
+        "samples": samples,
+        "seed": seed,
+        "chunk": chunk,
+        "lanes": lanes,
+        "config_hash": store.identity["config_hash"],
+        **_outcomes(out),
+        "computed": computed,
+        "resumed": samples - computed,
+        "recomputed_chunks": [index for index, _ in store.dropped],
+        "elapsed_s": elapsed,
+        "samples_per_s": computed / elapsed if elapsed > 0 else 0.0,
+        "execution": _execution(workers, scheduler),
+        "versions": store.identity["versions"],
+    }
+    atomic_write(out / SUMMARY, json.dumps(summary, indent=2).encode())
+    return summary
+
+
+def _run_chunks(scenario, out, seed, samples, chunk, lanes, resume, progress, client):
+    """Solve and store every chunk not yet stored: (store, samples computed, elapsed [s])."""
     identity = run_identity(scenario, seed, samples, chunk, lanes)
     store = SampleStore(out, identity, resume=resume)
     for index, reason in store.dropped:
-        warnings.warn(f"{out}: chunk {index}: {reason}; recomputing it", stacklevel=2)
+        warnings.warn(f"{out}: chunk {index}: {reason}; recomputing it", stacklevel=3)
     job = ChunkJob(scenario, seed, samples, chunk, lanes, identity["config_hash"])
     pending = store.pending(job.count)
     names = scenario.dispersion.names
@@ -80,40 +106,34 @@ def run_footprint(
         desc="footprint",
         disable=None if progress else True,  # None: only on a terminal
     ) as bar:
-        for index, columns in _solved_chunks(job, pending, workers, scheduler):
+        for index, columns in _solved_chunks(job, pending, client):
             store.write(index, samples_table(columns, units))
             bar.update(len(columns["sample_id"]))
-    elapsed = time.perf_counter() - start
-    summary = {
-        "samples": samples,
-        "seed": seed,
-        "chunk": chunk,
-        "lanes": lanes,
-        "config_hash": identity["config_hash"],
-        **_outcomes(out),
-        "computed": computed,
-        "resumed": samples - computed,
-        "recomputed_chunks": [index for index, _ in store.dropped],
-        "elapsed_s": elapsed,
-        "samples_per_s": computed / elapsed if elapsed > 0 else 0.0,
-        "execution": _execution(workers, scheduler),
-        "versions": identity["versions"],
-    }
-    atomic_write(out / SUMMARY, json.dumps(summary, indent=2).encode())
-    return summary
+    return store, computed, time.perf_counter() - start
 
 
-def _solved_chunks(job: ChunkJob, pending: list[int], workers, scheduler):
-    """(index, columns) of every pending chunk, in this process or on a Dask cluster."""
+@contextlib.contextmanager
+def _cluster(workers, scheduler):
+    """A Dask client of local workers or of a scheduler, or `None` (this process)."""
     if workers is None and scheduler is None:
+        yield None
+        return
+    from ._distributed import dask_client
+
+    with dask_client(workers, scheduler) as client:
+        yield client
+
+
+def _solved_chunks(job: ChunkJob, pending: list[int], client):
+    """(index, columns) of every pending chunk, in this process or on the Dask `client`."""
+    if client is None:
         solver = job.solver() if pending else None
         for index in pending:
             yield index, job.solve(index, solver)
         return
-    from ._distributed import dask_client, solve_distributed
+    from ._distributed import solve_distributed
 
-    with dask_client(workers, scheduler) as client:
-        yield from solve_distributed(client, job, pending)
+    yield from solve_distributed(client, job, pending)
 
 
 def _outcomes(out: pathlib.Path) -> dict:
