@@ -104,6 +104,34 @@ def _dimension(scenario, name: str) -> str:
 def _read_scalar(scenario, nominal: dict, name: str, spec: dict):
     where = f'dispersion."{name}"'
     dist = spec["dist"]
+    _check_keys(spec, dist, where)
+    dimension = _dimension(scenario, name)
+    if dist == "choice":
+        return _read_choice(spec, dimension, where)
+    q = lambda key, dim=dimension: parse_quantity(spec[key], dim, f"{where}.{key}")  # noqa: E731
+    values = {}
+    for key in DISTRIBUTIONS[dist]:
+        if key in ("mean", "median") and key not in spec:
+            values[key] = nominal[name]
+        elif key == "sigma":
+            values[key] = q(key, "dimensionless")
+        else:
+            values[key] = q(key)
+    _check_parameters(values, spec, dist, where)
+    build = {
+        "normal": lambda v: Normal(v["mean"], v["std"]),
+        "truncated_normal": lambda v: TruncatedNormal(v["mean"], v["std"], v["low"], v["high"]),
+        "uniform": lambda v: Uniform(v["low"], v["high"]),
+        "lognormal": lambda v: LogNormal(v["median"], v["sigma"]),
+    }[dist]
+    try:
+        return build(values), {"dist": dist, **values}
+    except ValueError as exc:  # a constructor's own check (e.g. bounds too many std away)
+        raise ConfigError(f"{where}: {exc}", key=where) from exc
+
+
+def _check_keys(spec: dict, dist, where: str) -> None:
+    """`dist` names a distribution, and `spec` holds its keys and no others."""
     if not isinstance(dist, str) or dist not in DISTRIBUTIONS:
         raise ConfigError(
             f"{where}.dist = {dist!r}: expected one of "
@@ -123,40 +151,10 @@ def _read_scalar(scenario, nominal: dict, name: str, spec: dict):
             raise ConfigError(
                 f"{where}.{key} is missing (required for dist = {dist!r})", key=f"{where}.{key}"
             )
-    dimension = _dimension(scenario, name)
-    q = lambda key, dim=dimension: parse_quantity(spec[key], dim, f"{where}.{key}")  # noqa: E731
-    if dist == "choice":
-        values = _vector(spec["values"], dimension, f"{where}.values")
-        weights = (
-            _vector(spec["weights"], "dimensionless", f"{where}.weights")
-            if "weights" in spec
-            else np.ones_like(values)
-        )
-        _check(
-            len(weights) == len(values),
-            f"{where}.weights",
-            weights,
-            f"must have one weight per value ({len(values)})",
-        )
-        _check(
-            np.all(weights >= 0) and weights.sum() > 0,
-            f"{where}.weights",
-            weights,
-            "must be >= 0 with a positive sum",
-        )
-        return Choice(values, weights), {
-            "dist": dist,
-            "values": values.tolist(),
-            "weights": weights.tolist(),
-        }
-    values = {}
-    for key in keys:
-        if key in ("mean", "median") and key not in spec:
-            values[key] = nominal[name]
-        elif key == "sigma":
-            values[key] = q(key, "dimensionless")
-        else:
-            values[key] = q(key)
+
+
+def _check_parameters(values: dict, spec: dict, dist: str, where: str) -> None:
+    """Positive spreads, low < high, a positive lognormal median."""
     for key in ("std", "sigma"):
         if key in values:
             _check(values[key] > 0, f"{where}.{key}", spec.get(key), "must be positive")
@@ -174,16 +172,33 @@ def _read_scalar(scenario, nominal: dict, name: str, spec: dict):
             values["median"],
             "must be positive (a lognormal variable is positive)",
         )
-    build = {
-        "normal": lambda v: Normal(v["mean"], v["std"]),
-        "truncated_normal": lambda v: TruncatedNormal(v["mean"], v["std"], v["low"], v["high"]),
-        "uniform": lambda v: Uniform(v["low"], v["high"]),
-        "lognormal": lambda v: LogNormal(v["median"], v["sigma"]),
-    }[dist]
-    try:
-        return build(values), {"dist": dist, **values}
-    except ValueError as exc:  # a constructor's own check (e.g. bounds too many std away)
-        raise ConfigError(f"{where}: {exc}", key=where) from exc
+
+
+def _read_choice(spec: dict, dimension: str, where: str):
+    """dist = "choice": values and weights (default equal)."""
+    values = _vector(spec["values"], dimension, f"{where}.values")
+    weights = (
+        _vector(spec["weights"], "dimensionless", f"{where}.weights")
+        if "weights" in spec
+        else np.ones_like(values)
+    )
+    _check(
+        len(weights) == len(values),
+        f"{where}.weights",
+        weights,
+        f"must have one weight per value ({len(values)})",
+    )
+    _check(
+        np.all(weights >= 0) and weights.sum() > 0,
+        f"{where}.weights",
+        weights,
+        "must be >= 0 with a positive sum",
+    )
+    return Choice(values, weights), {
+        "dist": "choice",
+        "values": values.tolist(),
+        "weights": weights.tolist(),
+    }
 
 
 def _read_multivariate(scenario, nominal: dict, table, where: str):
