@@ -100,7 +100,7 @@ CASES = [
      edit(DEFAULT, ('"2 m"', '"0 m"'), ('"full_circle"', '"linear"'), ("CW = 10.0", "")),
      [], "body.length"),
     ("radius-zero", "validate", body('"0.15 m"', '"0 m"'), [], "body.radius"),
-    ("radius-default-area", "validate", body('"0.15 m"', '"700 m"'), [], "body.radius"),
+    ("radius-too-large", "validate", body('"0.15 m"', '"2 km"'), [], "body.radius"),
     ("inertia-negative", "validate", body('name = "upper stage"', 'inertia = "-1 kg*m^2"'),
      [], "body.inertia"),
     ("area-wrong-unit", "validate", body('name = "upper stage"', 'reference_area = "1 m"'),

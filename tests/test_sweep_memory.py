@@ -39,11 +39,20 @@ def test_sweep_peak_memory(long_max_time, tmp_path):
     }
     command = [sys.executable, "-m", "debrisjax.cli", "sweep", str(long_max_time), *SWEEP]
     command += ["--range", "0.3:0.7:400", "--no-plots", "--out", str(tmp_path / "out")]
-    process = subprocess.Popen(command, env=env, stdout=subprocess.DEVNULL)
-    _, status, usage = os.wait4(process.pid, 0)
-    assert os.waitstatus_to_exitcode(status) == 0
+    # A forked child's peak RSS counts the parent's pages at the fork (Linux keeps the high
+    # water mark across exec), and this test process may hold gigabytes: measure the sweep as
+    # the child of a fresh, small launcher.
+    launcher = (
+        "import resource, subprocess, sys; code = subprocess.run(sys.argv[1:], "
+        "stdout=subprocess.DEVNULL).returncode; "
+        "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss); sys.exit(code)"
+    )
+    run = subprocess.run(
+        [sys.executable, "-c", launcher, *command], env=env, capture_output=True, text=True
+    )
+    assert run.returncode == 0, run.stderr
     assert len((tmp_path / "out" / "sweep.csv").read_text().splitlines()) == 401
-    assert usage.ru_maxrss * 1024 < 2**30
+    assert int(run.stdout) * 1024 < 2**30
 
 
 def test_sweep_refused_up_front(long_max_time, tmp_path, monkeypatch, capsys):

@@ -15,6 +15,12 @@ entry is flagged
 
 `regime` and `status` flag every metric of that parameter. A flagged entry is a local
 derivative that does not describe the response to a change of the size of the step.
+
+A parameter at the edge of its valid range (`debrisjax._ranges`, e.g. a ground altitude of
+0 m, the lowest altitude of USSA76) has one side of its stencil outside it: that fall is
+"non_physical", and the difference is taken on the other side instead, second order,
+(-3 m(p) + 4 m(p + h) - m(p + 2 h)) / (2 h) or its mirror (two more solves: p + 2 h, and p
+again by the stencil's program), with the flags of p, p + h and p + 2 h.
 """
 
 import equinox as eqx
@@ -38,7 +44,9 @@ class SmoothnessCheck(eqx.Module):
 
     Shapes as in `Sensitivity` (*k = () or (k,)): `steps` (*k, n) the steps h_j [SI],
     `finite_difference` (*k, m, n) [SI per SI], `flags` (*k, m, n) integer bit sets of
-    `FLAG_MISMATCH`, `FLAG_REGIME`, `FLAG_STATUS` (0: the derivative is trustworthy).
+    `FLAG_MISMATCH`, `FLAG_REGIME`, `FLAG_STATUS` (0: the derivative is trustworthy),
+    `one_sided` (*k, n): the parameter lies at the edge of its valid range and its difference
+    is one-sided (round-off enters it about 4 times as much as a central one's).
     """
 
     metrics: tuple[str, ...] = eqx.field(static=True)
@@ -48,6 +56,7 @@ class SmoothnessCheck(eqx.Module):
     steps: np.ndarray
     finite_difference: np.ndarray
     flags: np.ndarray
+    one_sided: np.ndarray
 
     def labels(self) -> np.ndarray:
         """`flags` as strings (*k, m, n): '' or names joined by '+', e.g. 'mismatch+regime'."""
@@ -95,38 +104,35 @@ def check_smoothness(
     lanes: int = 64,
 ) -> SmoothnessCheck:
     """Central finite differences of every entry of `sensitivity` (2 n solves per fragment, in
-    vmapped blocks of `lanes`) and the flags of the module docstring."""
+    vmapped blocks of `lanes`; two more for each parameter at the edge of its valid range) and
+    the flags of the module docstring."""
     s = sensitivity
     n = len(s.parameters)
     points = np.reshape(s.input_values, (-1, len(s.inputs)))
     steps = fd_steps(points[:, :n], rel_step)
     count = points.shape[0]
-    deltas = np.concatenate(
-        [-steps[:, :, None] * np.eye(n), steps[:, :, None] * np.eye(n)], axis=1
-    )  # (k, 2n, n): p - h_j e_j for every j, then p + h_j e_j
-    stencil = np.repeat(points[:, None, :], 2 * n, axis=1)
     free = free_keys(scenario, s.parameters, s.explicit)
-
-    def run(times):
-        out = evaluate(
-            scenario,
-            s.inputs,
-            s.parameters,
-            free,
-            s.metrics,
-            stencil.reshape(-1, len(s.inputs)),
-            deltas.reshape(-1, n),
-            times,
-            lanes,
-        )
-        return out, out[3]
-
     longest = float(np.nanmax(s.impact_time))
-    values, status, rotations, _ = covering_falls(
-        run, scenario, s.inputs, points, s.metrics, s.alpha_step, longest
-    )
+
+    def solve(at, deltas):
+        """(values (e, m), status (e,), full_rotations (e,)) at points `at` + `deltas`."""
+
+        def run(times):
+            out = evaluate(
+                scenario, s.inputs, s.parameters, free, s.metrics, at, deltas, times, lanes
+            )
+            return out, out[3]
+
+        return covering_falls(run, scenario, s.inputs, at, s.metrics, s.alpha_step, longest)[:3]
+
+    signs = np.array([-1.0, 1.0])[None, :, None, None]  # (1, 2, 1, 1): p - h_j e_j, p + h_j e_j
+    deltas = signs * steps[:, None, :, None] * np.eye(n)  # (k, 2, n, n)
+    values, status, rotations = solve(np.repeat(points, 2 * n, axis=0), deltas.reshape(-1, n))
     values = values.reshape(count, 2, n, -1)
-    fd = np.swapaxes((values[:, 1] - values[:, 0]) / (2 * steps[:, :, None]), 1, 2)
+    status, rotations = status.reshape(count, 2, n), rotations.reshape(count, 2, n)
+    fd = (values[:, 1] - values[:, 0]) / (2 * steps[:, :, None])  # (k, n, m)
+    one_sided = _one_sided(solve, points, steps, values, status, rotations, fd)
+    fd = np.swapaxes(fd, 1, 2)
     flags = smoothness_flags(
         np.reshape(s.jacobian, fd.shape),
         fd,
@@ -146,11 +152,42 @@ def check_smoothness(
         steps=steps.reshape(np.shape(s.point)),
         finite_difference=fd.reshape(shape),
         flags=flags.reshape(shape),
+        one_sided=one_sided.reshape(np.shape(s.point)),
     )
+
+
+def _one_sided(solve, points, steps, values, status, rotations, fd) -> np.ndarray:
+    """Where one side of a stencil is non_physical (outside the valid range), replace the
+    central difference in `fd` (k, n, m) by the second-order one-sided one on the other side,
+    (-3 m(p) + 4 m(p + h) - m(p + 2 h)) / (2 h) (or its mirror), and that side's `values`,
+    `status`, `rotations` (k, 2, n) by those at p +- 2 h, in place. Returns where (k, n)."""
+    outside = status == Status.NON_PHYSICAL
+    mask = outside[:, 0] ^ outside[:, 1]
+    one_sided = np.argwhere(mask)  # (e, 2): fragment i, parameter j
+    if one_sided.size == 0:
+        return mask
+    i, j = one_sided[:, 0], one_sided[:, 1]
+    side = np.where(outside[i, 0, j], 0, 1)  # the side outside the range
+    direction = np.where(side == 0, 1.0, -1.0)  # toward the inside
+    e = len(i)
+    # p +- 2 h, then p itself, solved by the stencil's program: the centre of the Jacobian's
+    # own program rounds differently, and a one-sided difference does not cancel that.
+    far = np.zeros((2 * e, steps.shape[1]))
+    far[np.arange(e), j] = 2.0 * direction * steps[i, j]
+    solved, solved_status, solved_rotations = solve(np.tile(points[i], (2, 1)), far)
+    far_values, at_p = solved[:e], solved[e:]
+    far_status, far_rotations = solved_status[:e], solved_rotations[:e]
+    near = values[i, 1 - side, j]
+    fd[i, j] = (
+        direction[:, None] * (-3.0 * at_p + 4.0 * near - far_values) / (2.0 * steps[i, j][:, None])
+    )
+    values[i, side, j] = far_values
+    status[i, side, j] = far_status
+    rotations[i, side, j] = far_rotations
+    return mask
 
 
 def _three(stencil, centre, count: int, n: int) -> np.ndarray:
     """(k, n, 3): the stencil's values at p - h_j, the centre's at p, the stencil's at p + h_j."""
-    stencil = stencil.reshape(count, 2, n)
     centre = np.broadcast_to(np.reshape(centre, (count, 1)), (count, n))
     return np.stack([stencil[:, 0], centre, stencil[:, 1]], axis=-1)
