@@ -120,16 +120,18 @@ def test_every_key_in_the_table_is_walked():
 
 @pytest.mark.parametrize("case", list(CASES))
 def test_traced_out_of_range_values_are_non_physical(case):
+    """Each field just outside its range, all in one vmapped batch beside the nominal fall."""
     nominal = _traced(case)
-    assert int(_solve(nominal).status) == dj.Status.IMPACT
-    for field in _fields(nominal):
-        for value in _outside(field.range):
-            impact = _solve(_set(nominal, field.path, value))
-            assert int(impact.status) == dj.Status.NON_PHYSICAL, (field.key, value)
-            assert INPUT_KEYS[int(impact.invalid_input)] == field.key, (field.key, value)
-            # ... and the concrete check refuses the same value, naming the key
-            with pytest.raises(ValueError, match=field.key.replace(".", r"\.")):
-                check(field.key, value, field.valid)
+    variants = [(f, v) for f in _fields(nominal) for v in _outside(f.range)]
+    batch = [nominal] + [_set(nominal, f.path, v) for f, v in variants]
+    impact = jax.vmap(_solve)(jax.tree_util.tree_map(lambda *x: jnp.stack(x), *batch))
+    assert int(impact.status[0]) == dj.Status.IMPACT
+    for lane, (field, value) in enumerate(variants, start=1):
+        assert int(impact.status[lane]) == dj.Status.NON_PHYSICAL, (field.key, value)
+        assert INPUT_KEYS[int(impact.invalid_input[lane])] == field.key, (field.key, value)
+        # ... and the concrete check refuses the same value, naming the key
+        with pytest.raises(ValueError, match=re.escape(field.key)):
+            check(field.key, value, field.valid)
 
 
 @pytest.mark.parametrize("example", ["default.toml", "footprint.toml"])
