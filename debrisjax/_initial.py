@@ -29,5 +29,5 @@ class InitialConditions(eqx.Module):
 
     def checked_fields(self) -> tuple[Checked, ...]:
         """Every checked field (`debrisjax._ranges`); the altitude is further bounded by the
-        environment (`debrisjax._ranges.relational_ranges`)."""
+        environment (`Environment.release_range`)."""
         return _CHECKED

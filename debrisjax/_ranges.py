@@ -101,8 +101,9 @@ RANGES: Mapping[str, Range] = {
     "simulation.max_time": _positive(1e7, "s", safe=1.0),
     "simulation.output_step": _positive(1e7, "s"),
 }
-"""Key path -> valid range. Keys are the config's; `initial.altitude` is further bounded by
-`relational_ranges` (above the ground, inside the atmosphere model)."""
+"""Key path -> valid range. Keys are the config's; `initial.altitude` and
+`simulation.ground_altitude` are further bounded by `Environment.release_range` (above the
+ground, at most the atmosphere model's top) and `Environment.ground_range`."""
 
 INPUT_KEYS: tuple[str, ...] = tuple(RANGES)
 """The keys in a fixed order: `Impact.invalid_input` indexes this tuple (-1: none)."""
@@ -167,8 +168,10 @@ def first_invalid(obj, fields) -> tuple[Int[Array, ""], Float[Array, ""]]:
 
 
 def sanitized(obj, fields):
-    """`obj` with each invalid field replaced by its range's `safe` value (traceable; the
-    gradient with respect to a replaced value is zero, never NaN)."""
+    """`obj` with each invalid traced field replaced by its range's `safe` value (the
+    gradient with respect to a replaced value is zero, never NaN). Concrete fields were
+    checked when their object was made and are left as they are (constants of the
+    program)."""
     fields = [f for f in fields if not is_concrete(operator.attrgetter(f.path)(obj))]
     getters = [operator.attrgetter(f.path) for f in fields]
     leaves = [g(obj) for g in getters]
