@@ -13,5 +13,4 @@ jax.config.update("jax_compilation_cache_dir", str(_CACHE))
 jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
 jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
 
-SHARED = pathlib.Path(__file__).resolve().parents[2] / "shared"  # shared/ lies beside the clone
-REFERENCE = SHARED / "reference"
+REFERENCE = pathlib.Path(__file__).resolve().parent / "data"  # provenance: data/README.md
