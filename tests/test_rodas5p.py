@@ -116,6 +116,7 @@ def test_grad_under_vmap_against_central_differences():
         assert float(gradient) == pytest.approx(central, rel=1e-5)
 
 
+@pytest.mark.slow  # 110-150 s from a cold compilation cache: CI's second step
 def test_reverse_mode_under_vmap_with_a_finished_element():
     """A batch of a climbing and a descending release: the descending one skips the ascent
     segment (it reaches its t1 at once) and takes steps of h = 0 while the other climbs.
