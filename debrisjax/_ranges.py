@@ -20,7 +20,7 @@ import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
-from jaxtyping import Array, Bool, Float, Int
+from jaxtyping import Array, Bool, Int
 
 from ._validation import is_concrete
 
@@ -155,16 +155,13 @@ def check_all(obj, fields) -> None:
         check(f.key, operator.attrgetter(f.path)(obj), f.valid)
 
 
-def first_invalid(obj, fields) -> tuple[Int[Array, ""], Float[Array, ""]]:
-    """(index in `INPUT_KEYS` of the first invalid field of `obj`, or -1; its first element's
-    value, or NaN). Traceable."""
-    code, value = jnp.asarray(-1), jnp.asarray(jnp.nan)
+def first_invalid(obj, fields) -> Int[Array, ""]:
+    """The index in `INPUT_KEYS` of the first invalid field of `obj`, or -1. Traceable."""
+    code = jnp.asarray(-1)
     for f in reversed(fields):
         leaf = jax.lax.stop_gradient(jnp.asarray(operator.attrgetter(f.path)(obj), float))
-        bad = ~f.range.contains(leaf)
-        code = jnp.where(bad, INPUT_KEYS.index(f.key), code)
-        value = jnp.where(bad, jnp.ravel(leaf)[0], value)
-    return code, value
+        code = jnp.where(f.range.contains(leaf), code, INPUT_KEYS.index(f.key))
+    return code
 
 
 def sanitized(obj, fields):

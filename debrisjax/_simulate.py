@@ -144,10 +144,10 @@ def _validated(inputs: _Inputs):
         + under("env", inputs.env.checked_fields())
         + _edge_fields(inputs.env)
     )
-    code, _ = first_invalid(inputs, fields)
+    code = first_invalid(inputs, fields)
     inputs = sanitized(inputs, fields)
     release = (Checked("initial.altitude", "initial.altitude", inputs.env.release_range()),)
-    release_code, _ = first_invalid(inputs, release)
+    release_code = first_invalid(inputs, release)
     return sanitized(inputs, release), jnp.where(code < 0, release_code, code)
 
 
