@@ -17,9 +17,11 @@ _CHECKED = tuple(
 def default_pitch_inertia(mass, length, radius):
     """Pitch inertia of a solid circular cylinder about a transverse axis through its centre.
 
-    I = m (3 r^2 + l^2) / 12  [kg m^2], for mass m [kg], length l [m], radius r [m].
+    I = m (3 r^2 + l^2) / 12  [kg m^2], for mass m [kg], length l [m], radius r [m]. Products,
+    not powers: a Python float too large to square gives inf (refused by the range check of the
+    value it came from) instead of raising OverflowError.
     """
-    return mass * (3.0 * radius**2 + length**2) / 12.0
+    return mass * (3.0 * radius * radius + length * length) / 12.0
 
 
 def aerodynamic_constants(body, rho):
@@ -62,8 +64,12 @@ class Body(eqx.Module):
         self.mass = mass
         self.length = length
         self.radius = radius
-        self.reference_area = math.pi * radius**2 if reference_area is None else reference_area
-        self.inertia = default_pitch_inertia(mass, length, radius) if inertia is None else inertia
+        if reference_area is None:
+            reference_area = math.pi * radius * radius
+        if inertia is None:
+            inertia = default_pitch_inertia(mass, length, radius)
+        self.reference_area = reference_area
+        self.inertia = inertia
         self.cp_cm_distance = cp_cm_distance
         self.aero = aero
 

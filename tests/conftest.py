@@ -1,7 +1,9 @@
-"""Test set-up: float64 and JAX's persistent compilation cache."""
+"""Test set-up: float64, JAX's persistent compilation cache and Hypothesis profiles."""
 
 import os
 import pathlib
+
+from hypothesis import settings
 
 os.environ.setdefault("EQX_ON_ERROR", "nan")  # lets the persistent compilation cache work
 
@@ -14,3 +16,10 @@ jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)
 jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
 
 REFERENCE = pathlib.Path(__file__).resolve().parent / "data"  # provenance: data/README.md
+
+# The suite's property tests draw the same examples on every run (a CI result that a rerun
+# cannot reproduce helps nobody). HYPOTHESIS_PROFILE=explore draws fresh random examples on each
+# run, to look for new failures; add each one found as an @example.
+settings.register_profile("default", derandomize=True, print_blob=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))

@@ -4,7 +4,7 @@ raises `ConfigError`, never another exception."""
 import copy
 import tomllib
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from debrisjax.io import ConfigError, default_config_path, scenarios_from_dict
@@ -81,6 +81,8 @@ def _load(data: dict) -> None:
     base=st.sampled_from(BASES),
     edits=st.lists(st.tuples(st.sampled_from(PATHS), values), min_size=1, max_size=3),
 )
+@example(base=BASES[0], edits=[(("body", "length"), 1.3407807929942597e154)])  # squared: overflow
+@example(base=BASES[0], edits=[(("body", "radius"), 1e200)])
 def test_random_configs_fail_only_with_config_errors(base, edits):
     data = copy.deepcopy(base)
     for path, value in edits:

@@ -103,14 +103,20 @@ def test_agrees_with_kvaerno5_on_a_stiff_fragment():
     assert int(rodas.num_steps) < int(reference.num_steps)  # fifth order: fewer, larger steps
 
 
-def impact_range(cd0):
+def impact_range(cd0, adjoint=diffrax.RecursiveCheckpointAdjoint()):
     body = stiff_fragment(cd0)
-    return dj.simulate(body, STIFF_INITIAL, solver="rodas5p", rtol=1e-10, atol=1e-10).impact.x
+    return dj.simulate(
+        body, STIFF_INITIAL, solver="rodas5p", rtol=1e-10, atol=1e-10, adjoint=adjoint
+    ).impact.x
 
 
-def test_grad_under_vmap_against_central_differences():
+def test_forward_mode_under_vmap_against_central_differences():
+    """Forward mode here (33 s to compile); reverse mode under vmap, 2-4 times dearer to
+    compile, is checked in CI's slow step (test_reverse_mode_under_vmap_with_a_finished_element)."""
     cd0s, eps = np.array([0.6, 0.8]), 1e-4
-    gradients = jax.vmap(jax.grad(impact_range))(jnp.asarray(cd0s))
+    gradients = jax.vmap(jax.jacfwd(lambda c: impact_range(c, diffrax.ForwardMode())))(
+        jnp.asarray(cd0s)
+    )
     for cd0, gradient in zip(cd0s, gradients, strict=True):
         central = float(impact_range(cd0 + eps) - impact_range(cd0 - eps)) / (2 * eps)
         assert float(gradient) == pytest.approx(central, rel=1e-5)
