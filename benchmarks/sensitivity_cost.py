@@ -17,7 +17,8 @@ import numpy as np
 from _machine import machine_info, timed, write_result
 
 import debrisjax as dj  # noqa: F401, I001  (enables float64 before jax is used)
-from debrisjax.io import load_scenario, parameters
+from debrisjax.io import load_scenario
+from debrisjax.scenario import parameters
 from debrisjax.sensitivity._functions import compiled, free_keys, point_values
 
 METRICS = (

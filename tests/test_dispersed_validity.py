@@ -13,8 +13,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import debrisjax as dj
-from debrisjax.io import build_case, load_scenario, simulate_case
+from debrisjax.io import load_scenario
 from debrisjax.montecarlo import failure_causes
+from debrisjax.scenario import build_case, simulate_case
 
 SCENARIO = load_scenario(pathlib.Path(dj.__file__).parent / "examples" / "footprint.toml")
 NAMES = [key for key in SCENARIO.parameters() if key not in SCENARIO.derived]

@@ -11,6 +11,7 @@ from matplotlib.figure import Figure
 from scipy import integrate, special, stats
 
 from debrisjax import footprint as fp
+from debrisjax import io as dio
 from debrisjax.footprint import _density
 from debrisjax.plotting import plot_footprint
 
@@ -217,7 +218,7 @@ def test_local_frame_is_downrange_and_left():
 
 def test_geojson_is_valid_lon_lat_with_closed_rings(tmp_path, statistics, grid, points):
     contours = fp.containment_contours(grid)
-    path = fp.write_geojson(
+    path = dio.write_geojson(
         tmp_path / "footprint.geojson",
         SITE,
         statistics=statistics,
@@ -252,7 +253,7 @@ def test_geojson_is_valid_lon_lat_with_closed_rings(tmp_path, statistics, grid, 
 
 def test_kml_parses_with_placemarks(tmp_path, statistics, grid):
     contours = fp.containment_contours(grid, levels=(0.99,))
-    path = fp.write_kml(
+    path = dio.write_kml(
         tmp_path / "footprint.kml",
         SITE,
         statistics=statistics,
@@ -305,7 +306,7 @@ def test_planar_footprint(planar, tmp_path):
     assert abs(contour.fraction - 0.95) <= 2 / N and len(contour.lines) == 1
     kinds = [
         f["geometry"]["type"]
-        for f in fp.to_geojson(SITE, statistics=s, contours=(contour,))["features"]
+        for f in dio.to_geojson(SITE, statistics=s, contours=(contour,))["features"]
     ]
     assert kinds == ["Point"] + ["LineString"] * 4
     figure = plot_footprint(s, x, contours=(contour,))

@@ -7,8 +7,7 @@ import tomllib
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from debrisjax.io import ConfigError, default_config_path, scenarios_from_dict
-from debrisjax.io._schema import flatten
+from debrisjax.io import ConfigError, default_config_path, flatten, scenarios_from_dict
 
 EXAMPLES = default_config_path().parent
 BASES = [

@@ -67,7 +67,7 @@ def _unwritable(kind: str, tmp_path) -> pathlib.Path:
 COMMANDS = {
     "simulate": (
         ["simulate", str(DEFAULT), "--no-plots"],
-        ["debrisjax.io._config.Scenario.simulate"],
+        ["debrisjax.scenario.Scenario.simulate"],
     ),
     "sweep": (
         ["sweep", str(DEFAULT), "--param", "body.aero.CD0", "--values", "0.3,0.4", "--no-plots"],

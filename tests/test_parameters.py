@@ -8,14 +8,8 @@ import numpy as np
 import pytest
 
 import debrisjax as dj
-from debrisjax.io import (
-    ConfigError,
-    build_case,
-    load_scenario,
-    parameters,
-    scenario_from_dict,
-    simulate_case,
-)
+from debrisjax.io import ConfigError, load_scenario, scenario_from_dict
+from debrisjax.scenario import build_case, parameters, simulate_case
 
 DEFAULT = load_scenario()
 

@@ -15,7 +15,8 @@ import pytest
 import debrisjax as dj
 from debrisjax import sensitivity as ds
 from debrisjax.cli import main
-from debrisjax.io import build_case, parameters, scenario_from_dict, simulate_case
+from debrisjax.io import scenario_from_dict
+from debrisjax.scenario import build_case, parameters, simulate_case
 
 G0 = 9.80665
 BASE = {

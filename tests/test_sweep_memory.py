@@ -13,8 +13,7 @@ import pytest
 import debrisjax as dj
 from debrisjax._results import TRAJECTORY_UNITS
 from debrisjax.cli import main
-from debrisjax.io import load_scenarios, scenario_from_dict
-from debrisjax.io._config import read_toml
+from debrisjax.io import load_scenarios, read_toml, scenario_from_dict
 from debrisjax.io._sized import sample_count
 
 EXAMPLES = dj.io.default_config_path().parent

@@ -59,8 +59,7 @@ def _run(args) -> int:
 
     if args.workers is None and args.scheduler is None:
         use_every_core()  # before JAX's first computation; Dask workers use one core each
-    from debrisjax.io import load_scenario
-    from debrisjax.io._writers import writable_folder
+    from debrisjax.io import load_scenario, writable_folder
 
     scenario = load_scenario(args.config)
     writable_folder(args.out)  # fail before the simulation, not after
@@ -110,10 +109,8 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
         containment_contours,
         footprint_statistics,
         impact_grid,
-        write_geojson,
-        write_kml,
     )
-    from debrisjax.io._writers import atomic_write
+    from debrisjax.io import atomic_write, write_geojson, write_kml
     from debrisjax.montecarlo import read_samples
 
     table = read_samples(out, columns=["impact_x", "failure"]).to_pydict()

@@ -172,8 +172,7 @@ def console_main() -> typing.NoReturn:
 
 
 def _validate(args) -> int:
-    from debrisjax.io import load_scenarios
-    from debrisjax.io._schema import flatten
+    from debrisjax.io import flatten, load_scenarios
 
     for scenario in load_scenarios(args.config):
         print(f"OK: {scenario.name}")
@@ -184,8 +183,13 @@ def _validate(args) -> int:
 
 
 def _simulate(args) -> int:
-    from debrisjax.io import load_scenarios, summary_dict, write_summary_json, write_trajectory_csv
-    from debrisjax.io._writers import writable_folder
+    from debrisjax.io import (
+        load_scenarios,
+        summary_dict,
+        writable_folder,
+        write_summary_json,
+        write_trajectory_csv,
+    )
 
     with FigureProcess() if not args.no_plots else contextlib.nullcontext() as figures:
         scenarios = load_scenarios(args.config)

@@ -33,8 +33,7 @@ def register(commands) -> None:
 def _run(args) -> int:
     from tqdm import tqdm
 
-    from debrisjax.io import ConfigError
-    from debrisjax.io._writers import writable_folder
+    from debrisjax.io import ConfigError, writable_folder
     from debrisjax.safety import (
         expected_casualties,
         load_safety_config,

@@ -7,7 +7,6 @@ Markdown copy `sensitivity.md`, `linear_covariance.json` when the config has a [
 nominal fall did not reach the ground, 2 config or usage error.
 """
 
-import json
 import pathlib
 import sys
 
@@ -86,7 +85,7 @@ def _scenario(config):
 
 def _check_options(args, scenario, metrics) -> None:
     from debrisjax.io import ConfigError
-    from debrisjax.sensitivity._propagation import _MONTE_CARLO_COLUMNS
+    from debrisjax.sensitivity import MONTE_CARLO_COLUMNS
 
     if not 0.0 < args.fd_step < 1.0:
         raise ConfigError(f"--fd-step {args.fd_step!r}: must be a relative step in (0, 1)")
@@ -94,19 +93,19 @@ def _check_options(args, scenario, metrics) -> None:
         raise ConfigError(f"--monte-carlo {args.monte_carlo}: must be 0 (none) or at least 3")
     if args.monte_carlo and scenario.dispersion.empty():
         raise ConfigError("--monte-carlo: the config has no [dispersion] table", "dispersion")
-    unsupported = [m for m in _propagated(metrics) if m not in _MONTE_CARLO_COLUMNS]
+    unsupported = [m for m in _propagated(metrics) if m not in MONTE_CARLO_COLUMNS]
     if args.monte_carlo and unsupported:
         raise ConfigError(
             f"--monte-carlo: {', '.join(unsupported)} is not a Monte Carlo output; leave it out "
-            f"with --metrics (Monte Carlo outputs: {', '.join(_MONTE_CARLO_COLUMNS)})"
+            f"with --metrics (Monte Carlo outputs: {', '.join(MONTE_CARLO_COLUMNS)})"
         )
 
 
 def _run(args) -> int:
     from debrisjax import sensitivity as ds
     from debrisjax._status import status_label
-    from debrisjax.io._parameters import check_parameter_keys
-    from debrisjax.io._writers import writable_folder, write_summary_csv
+    from debrisjax.io import writable_folder, write_summary_csv
+    from debrisjax.scenario import check_parameter_keys
 
     scenario = _scenario(args.config)
     metrics = ds.check_metrics(_names(args.metrics, "--metrics") or ds.DEFAULT_METRICS, "--metrics")
@@ -182,7 +181,7 @@ def _unit(scenario, key: str) -> str:
 def _write_markdown(path, scenario, s, rows, fd_step) -> pathlib.Path:
     """The ranked table as Markdown, units in the cells."""
     from debrisjax import sensitivity as ds
-    from debrisjax.io._writers import atomic_write
+    from debrisjax.io import atomic_write
 
     lines = [
         f"# Sensitivity of {scenario.name}",
@@ -217,7 +216,7 @@ def _write_linear(path, scenario, linear, mc) -> pathlib.Path:
     """`linear_covariance.json`: J Sigma J^T and, if run, the Monte Carlo comparison."""
     from debrisjax import sensitivity as ds
     from debrisjax._status import status_label
-    from debrisjax.io._writers import _finite_or_none, atomic_write
+    from debrisjax.io import write_json
 
     std = np.sqrt(np.diag(linear.covariance))
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -251,5 +250,4 @@ def _write_linear(path, scenario, linear, mc) -> pathlib.Path:
             "variance_interval": mc.variance_interval.tolist(),
             "within": mc.within.tolist(),
         }
-    text = json.dumps(_finite_or_none(data), indent=2, allow_nan=False)
-    return atomic_write(path, text + "\n")
+    return write_json(path, data)

@@ -75,12 +75,12 @@ def parse_values(values: str | None, span: str | None) -> list:
     start, stop, count = _number_or_text(parts[0]), _number_or_text(parts[1]), int(parts[2])
     if isinstance(start, float) and isinstance(stop, float):
         return [start + (stop - start) * i / (count - 1) for i in range(count)]
-    from debrisjax.io._units import _PARSE_ERRORS, registry
+    from debrisjax.io import PARSE_ERRORS, registry
 
     try:
         first, last = registry().Quantity(str(start)), registry().Quantity(str(stop))
         last = last.to(first.units)
-    except _PARSE_ERRORS as exc:
+    except PARSE_ERRORS as exc:
         raise ConfigError(f"--range {span!r}: A and B must be quantities of one kind") from exc
     step = (last.magnitude - first.magnitude) / (count - 1)
     return [f"{first.magnitude + step * i!r} {first.units}" for i in range(count)]
@@ -95,8 +95,7 @@ def _number_or_text(item: str):
 
 def sweep_scenarios(config, param: str, values: list) -> list:
     """One `Scenario` per value, through the config loader (so every value is checked)."""
-    from debrisjax.io import ConfigError, scenario_from_dict
-    from debrisjax.io._config import read_toml
+    from debrisjax.io import ConfigError, read_toml, scenario_from_dict
 
     path = pathlib.Path(config)
     data = read_toml(path)
@@ -132,7 +131,7 @@ def _resolved_number(scenario, param: str) -> float:
 
 
 def _run(args) -> int:
-    from debrisjax.io._writers import writable_folder, write_summary_csv
+    from debrisjax.io import writable_folder, write_summary_csv
     from debrisjax.montecarlo import use_every_core
 
     from . import _sweep_run
@@ -167,7 +166,7 @@ def _run(args) -> int:
 
 def _check_memory(args) -> None:
     """Refuse, before parsing the values, a sweep whose values alone cannot fit in memory."""
-    from debrisjax.io._memory import check_fits
+    from debrisjax.io import check_fits
 
     from . import _sweep_run
 

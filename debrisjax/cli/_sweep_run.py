@@ -50,12 +50,11 @@ def plan_sweep(config, param: str, values: list) -> Sweep:
     The first value's scenario gives the key's unit; every value is converted as the config
     loader converts it (`parse_quantity`), and the smallest and the largest go through the
     whole loader: a field's valid range is an interval, so every value between is valid too."""
-    from debrisjax.io._dispersion import _DIMENSION_OF_UNIT
-    from debrisjax.io._units import parse_quantity
+    from debrisjax.io import parameter_dimension, parse_quantity
 
     config = pathlib.Path(config)
     nominal = sweep_scenarios(config, param, values[:1])[0]
-    dimension = _DIMENSION_OF_UNIT[nominal.units.get(param, "")]
+    dimension = parameter_dimension(nominal, param)
     si = np.array([parse_quantity(value, dimension, param) for value in values], dtype=float)
     sweep = Sweep(config, param, list(values), si, nominal)
     sweep.scenarios(sorted({int(np.argmin(si)), int(np.argmax(si))}))
@@ -68,8 +67,8 @@ def sweep_impacts(sweep: Sweep, chunk: int = CHUNK):
     A continuous parameter (`Scenario.parameters`) is solved vmapped in compiled blocks
     (`debrisjax.montecarlo.ChunkSolver`, one compile for the whole sweep); any other numeric
     key (a tolerance, max_time, ...) one value at a time."""
-    from debrisjax.io._parameters import build_case, simulate_case
     from debrisjax.montecarlo import ChunkSolver
+    from debrisjax.scenario import build_case, simulate_case
 
     count = len(sweep.values)
     if sweep.param in sweep.nominal.parameters():
@@ -96,10 +95,10 @@ def plotted_indices(count: int, plotted: int = PLOTTED) -> list[int]:
 
 def sized_trajectories(sweep: Sweep, indices, impact_times, *, held: bool = False):
     """Yield the trajectory of the values at `indices`, sampled every output_step up to its
-    impact (time in `impact_times` [s]), not up to max_time (`debrisjax.io._sized`); `held`:
+    impact (time in `impact_times` [s]), not up to max_time (`debrisjax.io.output_times`); `held`:
     the caller keeps them all (else one at a time), for the memory check."""
-    from debrisjax.io._parameters import build_case, simulate_case
-    from debrisjax.io._sized import output_times
+    from debrisjax.io import output_times
+    from debrisjax.scenario import build_case, simulate_case
 
     scenarios = sweep.scenarios(indices)
     times = output_times(scenarios, impact_times, held=len(scenarios) if held else 1)

@@ -1,6 +1,7 @@
 """Probability distributions of uncertain inputs, sampled with JAX keys (pure, vmappable)."""
 
 from ._dispersion import Dispersion as Dispersion
+from ._dispersion import no_dispersion as no_dispersion
 from ._distributions import AbstractDistribution as AbstractDistribution
 from ._distributions import Choice as Choice
 from ._distributions import LogNormal as LogNormal

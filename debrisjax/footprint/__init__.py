@@ -1,20 +1,18 @@
 """Monte Carlo debris footprints (NumPy): impact statistics, kernel-density probability grids
-and containment contours, WGS84 geodetic export (GeoJSON, KML). The figure is
-`debrisjax.plotting.plot_footprint`."""
+and containment contours, their WGS84 geodetic features (written as GeoJSON, KML by
+`debrisjax.io`). The figure is `debrisjax.plotting.plot_footprint`."""
 
 from ._density import Contour as Contour
 from ._density import ImpactGrid as ImpactGrid
 from ._density import containment_contours as containment_contours
 from ._density import impact_grid as impact_grid
 from ._geodetic import LaunchSite as LaunchSite
+from ._geodetic import geodetic_features as geodetic_features
 from ._geodetic import local_to_geodetic as local_to_geodetic
-from ._geodetic import to_geojson as to_geojson
-from ._geodetic import to_kml as to_kml
 from ._geodetic import vincenty_direct as vincenty_direct
-from ._geodetic import write_geojson as write_geojson
-from ._geodetic import write_kml as write_kml
 from ._statistics import Extents as Extents
 from ._statistics import FootprintStatistics as FootprintStatistics
 from ._statistics import SigmaEllipse as SigmaEllipse
 from ._statistics import footprint_statistics as footprint_statistics
 from ._statistics import gaussian_containment as gaussian_containment
+from ._statistics import impact_points as impact_points

@@ -1,26 +1,35 @@
-"""File formats: TOML scenarios with units, summary JSON and trajectory CSV."""
+"""The file edge: TOML scenarios with units in, every file format out (summary JSON, trajectory
+and summary CSV). `ConfigError` is the one error of a config value that cannot be used."""
 
+from .._config_error import ConfigError as ConfigError
 from ._batch import load_scenarios as load_scenarios
 from ._batch import scenarios_from_dict as scenarios_from_dict
 from ._batch import simulate_scenarios as simulate_scenarios
-from ._config import Scenario as Scenario
 from ._config import default_config_path as default_config_path
 from ._config import load_scenario as load_scenario
+from ._config import read_toml as read_toml
 from ._config import scenario_from_dict as scenario_from_dict
+from ._dispersion import parameter_dimension as parameter_dimension
 from ._dispersion import read_dispersion as read_dispersion
-from ._errors import ConfigError as ConfigError
 from ._files import csv_rows as csv_rows
 from ._files import number_at as number_at
 from ._files import read_text as read_text
-from ._parameters import Case as Case
-from ._parameters import build_case as build_case
-from ._parameters import fixed_solver as fixed_solver
-from ._parameters import parameters as parameters
-from ._parameters import simulate_case as simulate_case
+from ._geodetic_formats import to_geojson as to_geojson
+from ._geodetic_formats import to_kml as to_kml
+from ._geodetic_formats import write_geojson as write_geojson
+from ._geodetic_formats import write_kml as write_kml
+from ._memory import check_fits as check_fits
+from ._schema import flatten as flatten
+from ._sized import output_times as output_times
+from ._units import PARSE_ERRORS as PARSE_ERRORS
 from ._units import parse_quantity as parse_quantity
+from ._units import registry as registry
+from ._writers import atomic_write as atomic_write
 from ._writers import file_stem as file_stem
 from ._writers import summary_dict as summary_dict
+from ._writers import writable_folder as writable_folder
 from ._writers import write_batch_results as write_batch_results
+from ._writers import write_json as write_json
 from ._writers import write_summary_csv as write_summary_csv
 from ._writers import write_summary_json as write_summary_json
 from ._writers import write_trajectory_csv as write_trajectory_csv

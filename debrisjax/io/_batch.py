@@ -4,8 +4,9 @@ import dataclasses
 import pathlib
 import re
 
-from ._config import Scenario, default_config_path, read_toml, scenario_from_dict
-from ._errors import ConfigError
+from .._config_error import ConfigError
+from ..scenario import Scenario
+from ._config import default_config_path, read_toml, scenario_from_dict
 
 BATCH_CHUNK = 256
 """Bodies of a batch solved per vmapped call."""
@@ -79,8 +80,8 @@ def _sized_batch(scenarios: list[Scenario], held: int) -> list:
     """The flights of scenarios of shared settings, vmapped: impacts, then trajectories up to
     the longest of their falls (`held`: flights the caller keeps, for the memory check)."""
     from .. import simulate
+    from .._config_error import core_errors
     from .._ensemble import simulate_batch
-    from ._schema import core_errors
     from ._sized import output_times
 
     bodies, initials = [s.body for s in scenarios], [s.initial for s in scenarios]

@@ -20,6 +20,7 @@ and weights are pure numbers). `mean` (normal, truncated normal, multivariate no
 
 import numpy as np
 
+from .._config_error import ConfigError, suggestion
 from ..distributions import (
     Choice,
     Dispersion,
@@ -29,9 +30,7 @@ from ..distributions import (
     TruncatedNormal,
     Uniform,
 )
-from ._errors import ConfigError
-from ._parameters import check_parameter_keys, parameters
-from ._schema import suggestion
+from ..scenario import check_parameter_keys, parameters
 from ._units import DIMENSIONS, parse_quantity
 
 DISTRIBUTIONS = {
@@ -97,7 +96,8 @@ def _as_list(spec):
     return spec if isinstance(spec, list) else [spec]
 
 
-def _dimension(scenario, name: str) -> str:
+def parameter_dimension(scenario, name: str) -> str:
+    """The `parse_quantity` dimension of parameter `name` of `scenario` (from its SI unit)."""
     return _DIMENSION_OF_UNIT[scenario.units.get(name, "")]
 
 
@@ -105,7 +105,7 @@ def _read_scalar(scenario, nominal: dict, name: str, spec: dict):
     where = f'dispersion."{name}"'
     dist = spec["dist"]
     _check_keys(spec, dist, where)
-    dimension = _dimension(scenario, name)
+    dimension = parameter_dimension(scenario, name)
     if dist == "choice":
         return _read_choice(spec, dimension, where)
     q = lambda key, dim=dimension: parse_quantity(spec[key], dim, f"{where}.{key}")  # noqa: E731
@@ -225,7 +225,7 @@ def _read_multivariate(scenario, nominal: dict, table, where: str):
     check_parameter_keys(scenario, names, where)
     n = len(names)
     per_key = lambda key: [  # noqa: E731
-        parse_quantity(v, _dimension(scenario, name), f"{where}.{key}[{i}]")
+        parse_quantity(v, parameter_dimension(scenario, name), f"{where}.{key}[{i}]")
         for i, (name, v) in enumerate(
             zip(names, _sized(table[key], n, f"{where}.{key}"), strict=True)
         )

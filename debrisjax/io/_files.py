@@ -7,7 +7,7 @@ import os
 import pathlib
 import stat
 
-from ._errors import ConfigError
+from .._config_error import ConfigError
 
 MAX_TEXT_BYTES = 64 * 2**20
 """Largest text file read (64 MiB)."""

@@ -3,7 +3,7 @@
 import os
 import pathlib
 
-from ._errors import ConfigError
+from .._config_error import ConfigError
 
 MEMORY_LIMIT_ENV = "DEBRISJAX_MEMORY_LIMIT"
 """Environment variable: a memory budget [bytes] below the available memory."""

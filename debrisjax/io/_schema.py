@@ -1,11 +1,8 @@
 """Reading one config table with checks that name the full key path (e.g. `body.aero.CD0`)."""
 
-import contextlib
-import difflib
 import pathlib
-import re
 
-from ._errors import ConfigError
+from .._config_error import ConfigError, suggestion
 from ._units import DIMENSIONS, allowed, parse_quantity
 
 REQUIRED = object()
@@ -15,8 +12,6 @@ MAX_INT = 2**31 - 1
 """Largest integer setting (counts, step limits) a config may give."""
 MAX_DEPTH = 32
 """Deepest nesting of tables and arrays in a config (the examples reach 7)."""
-
-_KEY_AT_START = re.compile(r"([A-Za-z_]\w*(?:\.\w+)+)\b")
 
 
 def join(path: str, key: str) -> str:
@@ -53,29 +48,6 @@ def flatten(table: dict, prefix: str = ""):
             yield from flatten(value, f"{path}.")
         else:
             yield path, value
-
-
-def suggestion(key: str, known) -> str:
-    """' (did you mean 'X'?)' for the closest known key, case-insensitively, or ''."""
-    lower = {name.lower(): name for name in known}
-    match = difflib.get_close_matches(key.lower(), list(lower), n=1, cutoff=0.6)
-    return f" (did you mean '{lower[match[0]]}'?)" if match else ""
-
-
-@contextlib.contextmanager
-def core_errors(key: str):
-    """Re-raise a core `ValueError` as `ConfigError`, keeping its message (which names the
-    field); `key` is the fallback key path, prefixed when the message names none."""
-    try:
-        yield
-    except ConfigError:
-        raise
-    except ValueError as exc:
-        message = str(exc)
-        found = _KEY_AT_START.match(message)
-        if found is None:
-            message = f"{key}: {message}"
-        raise ConfigError(message, key=found.group(1) if found else key) from exc
 
 
 class Reader:

@@ -6,26 +6,22 @@ import jax.numpy as jnp
 import numpy as np
 
 from .. import (
-    USSA76,
     Body,
-    ConstantDensity,
     ConstantDragAero,
-    ConstantGravity,
     ConstantWind,
-    Exponential,
     FullCircleAero,
     InitialConditions,
-    InverseSquareGravity,
     LinearAero,
     ProfileWind,
-    ScaledAtmosphere,
     TabulatedAero,
 )
+from .._config_error import ConfigError, core_errors
 from .._ranges import check
 from ..aero import SYMMETRIES
-from ._errors import ConfigError
+from ..presets import preset_body
+from ..scenario import AERO_CLASSES, AERO_KEYS, ATMOSPHERE_KEYS, INITIAL_KEYS, build_atmosphere
 from ._files import csv_rows, number_at, read_text
-from ._schema import REQUIRED, Reader, core_errors
+from ._schema import REQUIRED, Reader
 
 BODY_KEYS = (
     "preset",
@@ -38,31 +34,9 @@ BODY_KEYS = (
     "cp_cm_distance",
     "aero",
 )
-AERO_KEYS = {
-    "full_circle": ("CD0", "CL_alpha", "CW", "CM_alpha", "CMq"),
-    "linear": ("CD0", "CL_alpha", "CM_alpha", "CMq"),
-    "table": ("table", "CMq"),
-    "constant": ("CD",),
-}
 AERO_OPTIONS = {"table": ("symmetry",)}
 """[body.aero] keys by model that choose a variant (strings, not parameters)."""
 _AERO_DIMENSIONS = {"CL_alpha": "per_angle", "CM_alpha": "per_angle"}
-INITIAL_KEYS = {
-    "x": "length",
-    "altitude": "length",
-    "speed": "speed",
-    "flight_path_angle": "angle",
-    "angle_of_attack": "angle",
-    "pitch_rate": "angular_rate",
-}
-ATMOSPHERE_KEYS = {
-    "ussa76": ("density_scale",),
-    "constant": ("density", "density_scale"),
-    "exponential": ("density", "scale_height", "density_scale"),
-}
-"""[atmosphere] keys by model; density_scale (default 1) multiplies the model's density."""
-_AERO_MODELS = {"full_circle": FullCircleAero, "linear": LinearAero, "constant": ConstantDragAero}
-GRAVITY = {"constant": ConstantGravity, "inverse_square": InverseSquareGravity}
 
 
 def read_body(reader: Reader, data) -> tuple[Body, dict]:
@@ -142,8 +116,6 @@ def _check_body(mass, length, radius, area, inertia, d) -> None:
 
 def with_preset(data: dict) -> dict:
     """[body] with its preset's keys filled in (the given keys win)."""
-    from ..presets import preset_body  # not at import: debrisjax.presets imports debrisjax.io
-
     base = preset_body(data["preset"])
     aero = data.get("aero", {})
     if isinstance(aero, dict):
@@ -191,7 +163,7 @@ def read_aero(reader: Reader, data, cp_cm_distance, length):
             values["CM_alpha"] = -values["CL_alpha"] * cp_cm_distance / length
             aero = LinearAero(**values)
         else:
-            aero = _AERO_MODELS[model](**values)
+            aero = AERO_CLASSES[model](**values)
     return aero, {"model": model, **{key: float(value) for key, value in values.items()}}
 
 
@@ -241,20 +213,6 @@ def read_atmosphere(reader: Reader, data):
         check("atmosphere.density_scale", values["density_scale"])
         atmosphere = build_atmosphere(model, values)
     return atmosphere, {"model": model, **values}
-
-
-def build_atmosphere(model: str, values: dict):
-    """The atmosphere of [atmosphere] `model` from its resolved SI `values` (traceable). The
-    density scale is folded into the density of the constant and exponential models, so that
-    their types (which the third-order model checks) do not change."""
-    scale = values["density_scale"]
-    if model == "constant":
-        return ConstantDensity(values["density"] * scale)
-    if model == "exponential":
-        return Exponential(values["density"] * scale, values["scale_height"])
-    if isinstance(scale, float) and scale == 1.0:
-        return USSA76()
-    return ScaledAtmosphere(USSA76(), scale)
 
 
 def read_wind(reader: Reader, data):

@@ -15,7 +15,7 @@ from typing import NamedTuple
 
 import pint
 
-from ._errors import ConfigError
+from .._config_error import ConfigError
 
 
 @functools.cache
@@ -63,7 +63,7 @@ DIMENSIONS = {
 
 # pint raises many kinds of exception on malformed expressions (its own errors, tokenizer
 # errors, assertion errors of its parser); all of them mean "not a quantity".
-_PARSE_ERRORS = (
+PARSE_ERRORS = (
     pint.PintError, ValueError, TypeError, SyntaxError, AssertionError, AttributeError,
     KeyError, IndexError, ZeroDivisionError, OverflowError, tokenize.TokenError,
 )  # fmt: skip
@@ -119,7 +119,7 @@ def parse_quantity(value, dimension: str, key: str) -> float:
             base = registry().Quantity(_with_float_literals(value.strip())).to_base_units()
             units = {name: power for name, power in base.unit_items()}
             magnitude = float(base.magnitude)
-        except _PARSE_ERRORS:
+        except PARSE_ERRORS:
             raise fail from None
         if units != dim.base_units:
             raise fail

@@ -19,8 +19,8 @@ from collections.abc import Iterable
 
 import numpy as np
 
+from .._config_error import ConfigError
 from .._results import TRAJECTORY_UNITS, Flight, Trajectory, impact_summary
-from ._errors import ConfigError
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
@@ -125,8 +125,12 @@ def write_summary_json(path, flight: Flight, scenario) -> pathlib.Path:
     with warnings.catch_warnings():  # the caller has seen impact_summary's warnings already
         warnings.simplefilter("ignore", UserWarning)
         summary = summary_dict(flight, scenario)
-    text = json.dumps(_finite_or_none(summary), indent=2, allow_nan=False)
-    return atomic_write(path, text + "\n")
+    return write_json(path, summary)
+
+
+def write_json(path, data) -> pathlib.Path:
+    """Write `data` as indented JSON, non-finite floats as null, atomically; its path."""
+    return atomic_write(path, json.dumps(_finite_or_none(data), indent=2, allow_nan=False) + "\n")
 
 
 def write_trajectory_csv(path, trajectory: Trajectory) -> pathlib.Path:

@@ -12,7 +12,7 @@ import logging
 
 from dask.distributed import Client, LocalCluster, WorkerPlugin, as_completed
 
-from ..io import ConfigError
+from .._config_error import ConfigError
 from ._chunk import ChunkJob
 
 CONNECT_TIMEOUT_S = 10

@@ -14,7 +14,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .._constants import G0
-from ..io._parameters import build_case, fixed_solver, simulate_case
+from ..scenario import build_case, fixed_solver, simulate_case
 
 OUTPUTS = {
     "impact_time": ("s", lambda i: i.time),

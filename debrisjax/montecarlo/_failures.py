@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import check_inputs
 from .._status import Status
-from ..io._parameters import build_case
+from ..scenario import build_case
 
 _CAUSES = {
     Status.MAX_TIME: "no ground impact within simulation.max_time = {max_time:g} s",

@@ -9,7 +9,7 @@ import warnings
 
 from tqdm.auto import tqdm
 
-from ..io import ConfigError
+from .._config_error import ConfigError
 from ..io._writers import atomic_write, writable_folder
 from ._chunk import ChunkJob, output_columns
 from ._engine import DEFAULT_LANES

@@ -25,7 +25,7 @@ import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ..io import ConfigError
+from .._config_error import ConfigError
 from ..io._schema import flatten
 from ..io._writers import TEMP_PREFIX, atomic_write
 

@@ -3,8 +3,7 @@
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..footprint import Contour, FootprintStatistics
-from ..footprint._statistics import impact_points
+from ..footprint import Contour, FootprintStatistics, impact_points
 
 
 def plot_footprint(

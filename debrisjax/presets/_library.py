@@ -5,8 +5,7 @@ import importlib.resources
 import pathlib
 import tomllib
 
-from ..io._errors import ConfigError
-from ..io._schema import suggestion
+from .._config_error import ConfigError, suggestion
 
 INFO_KEYS = ("description", "source")
 """Keys of a preset that describe it and are not [body] keys."""

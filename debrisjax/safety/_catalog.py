@@ -25,10 +25,12 @@ failure time (one solver per class).
 import dataclasses
 import zlib
 
+from .._config_error import ConfigError
 from ..distributions import LogNormal, TruncatedNormal, Uniform
-from ..io import ConfigError, Scenario, scenario_from_dict
+from ..io import scenario_from_dict
 from ..io._config import read_simulation
 from ..io._schema import Reader
+from ..scenario import Scenario
 from ._breakup import Breakup, Fixed, Maxwell
 
 DELTA_V = {

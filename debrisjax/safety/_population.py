@@ -58,7 +58,7 @@ class PopulationStrip:
     @classmethod
     def from_csv(cls, path, key: str = "population.strip") -> "PopulationStrip":
         """Read the CSV format of the module docstring; `key` names the file in errors."""
-        from ..io import ConfigError
+        from .._config_error import ConfigError
 
         columns = read_columns(pathlib.Path(path), COLUMNS, key)
         try:

@@ -10,7 +10,7 @@ dispersion (as `Dispersion.sample`) and its breakup increment (`Breakup.sample`)
 state is the nominal vehicle state at the failure time plus the increment; the solves run in
 fixed-width blocks of `lanes` fragments (`debrisjax.montecarlo.ChunkSolver`), so results do not
 depend on `lanes` either. Each class runs with its own solver settings (the shared [simulation]
-with the class's overrides; "auto" decided once per class by `debrisjax.io.fixed_solver`).
+with the class's overrides; "auto" decided once per class by `debrisjax.scenario.fixed_solver`).
 """
 
 import dataclasses
@@ -20,8 +20,8 @@ import jax
 import numpy as np
 
 from .._status import Status
-from ..io import fixed_solver
 from ..montecarlo import ChunkSolver
+from ..scenario import fixed_solver
 from ._breakup import release_velocity
 from ._catalog import RELEASE_KEYS
 

@@ -70,7 +70,7 @@ class NominalTrajectory:
     @classmethod
     def from_csv(cls, path, key: str = "launch.trajectory") -> "NominalTrajectory":
         """Read the CSV format of the module docstring; `key` names the file in errors."""
-        from ..io import ConfigError
+        from .._config_error import ConfigError
 
         columns = read_columns(pathlib.Path(path), COLUMNS, key)
         try:

@@ -4,7 +4,7 @@ density [1/m^2], which `debrisjax.io.parse_quantity` does not cover."""
 import math
 
 from ..io import ConfigError, parse_quantity
-from ..io._units import _PARSE_ERRORS, registry
+from ..io._units import PARSE_ERRORS, registry
 
 EXTRA_DIMENSIONS = {
     "force": ("a force", {"kilogram": 1, "meter": 1, "second": -2}, "N", "250 kN"),
@@ -28,7 +28,7 @@ def quantity(value, dimension: str, key: str) -> float:
     if isinstance(value, str):
         try:
             base = registry().Quantity(value.strip()).to_base_units()
-        except _PARSE_ERRORS:
+        except PARSE_ERRORS:
             raise fail from None
         if dict(base.unit_items()) != base_units:
             raise fail

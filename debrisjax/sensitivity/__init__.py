@@ -18,6 +18,7 @@ from ._metrics import DEFAULT_METRICS as DEFAULT_METRICS
 from ._metrics import METRICS as METRICS
 from ._metrics import Metric as Metric
 from ._metrics import check_metrics as check_metrics
+from ._propagation import MONTE_CARLO_COLUMNS as MONTE_CARLO_COLUMNS
 from ._propagation import PROPAGATED_METRICS as PROPAGATED_METRICS
 from ._propagation import LinearPropagation as LinearPropagation
 from ._propagation import MonteCarloComparison as MonteCarloComparison

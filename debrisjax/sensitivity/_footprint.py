@@ -20,8 +20,8 @@ import jax.numpy as jnp
 import numpy as np
 
 from .._status import Status
-from ..io._parameters import build_case, fixed_solver, simulate_case
 from ..montecarlo import sample_keys
+from ..scenario import build_case, fixed_solver, simulate_case
 from ._functions import choose_mode
 from ._metrics import METRICS, check_metrics
 

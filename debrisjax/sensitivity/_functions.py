@@ -18,8 +18,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from ..io._parameters import build_case, fixed_solver, parameters, simulate_case
 from ..montecarlo import expected_flight_time
+from ..scenario import build_case, fixed_solver, parameters, simulate_case
 from ._metrics import METRICS, needs_trajectory, output_times
 
 MODES = ("auto", "forward", "reverse")

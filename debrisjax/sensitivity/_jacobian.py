@@ -5,8 +5,8 @@ from collections.abc import Mapping, Sequence
 import equinox as eqx
 import numpy as np
 
-from ..io._parameters import check_parameter_keys
-from ..io._parameters import parameters as scenario_parameters
+from ..scenario import check_parameter_keys
+from ..scenario import parameters as scenario_parameters
 from ._functions import (
     choose_mode,
     compiled,
@@ -74,7 +74,7 @@ def jacobian(
 
     **Arguments:**
 
-    - `scenario`: a `debrisjax.io.Scenario` (e.g. from `load_scenario`).
+    - `scenario`: a `debrisjax.scenario.Scenario` (e.g. from `load_scenario`).
     - `parameters`: config key paths (default: all of `scenario.parameters()`).
     - `metrics`: names in `METRICS` (default `DEFAULT_METRICS`).
     - `values`: {key path: scalar or (k,) array} [SI] replacing the config's values; an array

@@ -12,14 +12,14 @@ import equinox as eqx
 import numpy as np
 
 from .._status import Status
-from ..io._parameters import parameters
 from ..montecarlo import DEFAULT_LANES, ChunkSolver, draw_samples
+from ..scenario import parameters
 from ._jacobian import jacobian
 
 PROPAGATED_METRICS = ("impact_x", "impact_time", "impact_speed")
 """Metrics of `linear_covariance` by default: the impact point, time and speed."""
 
-_MONTE_CARLO_COLUMNS = {
+MONTE_CARLO_COLUMNS = {
     "impact_x": lambda out, x0: out["impact_x"],
     "impact_range": lambda out, x0: out["impact_x"] - x0,
     "impact_time": lambda out, x0: out["impact_time"],
@@ -133,17 +133,17 @@ def compare_monte_carlo(
     compare their covariance with `linear`. Falls without ground impact are left out."""
     dispersion = _dispersion_of(scenario, dispersion)
     for name in linear.metrics:
-        if name not in _MONTE_CARLO_COLUMNS:
+        if name not in MONTE_CARLO_COLUMNS:
             raise ValueError(
                 f"compare_monte_carlo: metric {name!r} is not a Monte Carlo output; use "
-                f"{', '.join(_MONTE_CARLO_COLUMNS)}"
+                f"{', '.join(MONTE_CARLO_COLUMNS)}"
             )
     if samples < 3:
         raise ValueError(f"samples = {samples!r}: need at least 3 Monte Carlo samples")
     values = draw_samples(dispersion, seed, np.arange(samples))
     out = ChunkSolver(scenario, dispersion.names, lanes)(values)
     x0 = values.get("initial.x", parameters(scenario)["initial.x"])
-    columns = np.stack([_MONTE_CARLO_COLUMNS[name](out, x0) for name in linear.metrics], -1)
+    columns = np.stack([MONTE_CARLO_COLUMNS[name](out, x0) for name in linear.metrics], -1)
     columns = columns[out["status"] == Status.IMPACT]
     count = columns.shape[0]
     if count < 3:

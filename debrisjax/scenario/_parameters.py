@@ -17,25 +17,20 @@ import jax.numpy as jnp
 
 from .. import (
     Body,
-    ConstantDragAero,
     ConstantWind,
     Environment,
     Flight,
-    FullCircleAero,
     InitialConditions,
-    LinearAero,
     default_pitch_inertia,
     simulate,
 )
+from .._config_error import ConfigError, suggestion
 from .._ranges import check
 from .._solver_choice import choose_solver
-from ._errors import ConfigError
-from ._schema import suggestion
-from ._sections import AERO_KEYS, INITIAL_KEYS, build_atmosphere
+from ._keys import AERO_CLASSES, AERO_KEYS, INITIAL_KEYS, build_atmosphere
 
 _BODY_KEYS = ("mass", "length", "radius", "reference_area", "inertia", "cp_cm_distance")
 """The continuous [body] keys, in the order `Body` checks them."""
-_AERO_CLASSES = {"full_circle": FullCircleAero, "linear": LinearAero, "constant": ConstantDragAero}
 
 
 class Case(eqx.Module):
@@ -104,7 +99,7 @@ def build_case(scenario, values: Mapping[str, object] | None = None) -> Case:
         aero = eqx.tree_at(lambda a: a.CMq, scenario.body.aero, jnp.asarray(g("body.aero.CMq")))
     else:
         names = [key for key in AERO_KEYS[model]]
-        aero = _AERO_CLASSES[model](**{key: g(f"body.aero.{key}") for key in names})
+        aero = AERO_CLASSES[model](**{key: g(f"body.aero.{key}") for key in names})
     body = Body(
         g("body.mass"),
         g("body.length"),
