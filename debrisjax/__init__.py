@@ -29,6 +29,7 @@ from ._simulate import check_inputs as check_inputs  # noqa: E402
 from ._simulate import simulate as simulate  # noqa: E402
 from ._solvers import SOLVERS as SOLVERS  # noqa: E402
 from ._status import Status as Status  # noqa: E402
+from ._status import status_label as status_label  # noqa: E402
 from ._wind import AbstractWind as AbstractWind  # noqa: E402
 from ._wind import ConstantWind as ConstantWind  # noqa: E402
 from ._wind import ProfileWind as ProfileWind  # noqa: E402

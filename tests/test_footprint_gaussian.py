@@ -9,8 +9,8 @@ import math
 import numpy as np
 from scipy import stats
 
-from debrisjax import footprint, montecarlo
-from debrisjax.io import scenario_from_dict
+from debrisjax import footprint
+from debrisjax.io import read_samples, run_footprint, scenario_from_dict
 
 H, M = 2000.0, 4000
 T = math.sqrt(2 * H / 9.80665)
@@ -33,8 +33,8 @@ def test_mean_variance_and_sigma_interval_of_a_linear_gaussian_case(tmp_path):
             },
         }
     )  # fmt: skip
-    montecarlo.run_footprint(vacuum, M, tmp_path, seed=3, lanes=64, progress=False)
-    table = montecarlo.read_samples(tmp_path).to_pydict()
+    run_footprint(vacuum, M, tmp_path, seed=3, lanes=64, progress=False)
+    table = read_samples(tmp_path).to_pydict()
     x0, v, x = (np.asarray(table[k]) for k in ("initial.x", "initial.speed", "impact_x"))
     np.testing.assert_allclose(x, x0 + v * T, rtol=1e-9)  # each sample on the linear answer
     mean, std = 200.0 * T, math.hypot(40.0, 5.0 * T)

@@ -17,8 +17,7 @@ import pytest
 
 import debrisjax
 from debrisjax.cli import main
-from debrisjax.io import ConfigError, load_scenario
-from debrisjax.montecarlo import CorruptChunkError, read_samples, run_footprint
+from debrisjax.io import ConfigError, CorruptChunkError, load_scenario, read_samples, run_footprint
 
 SAMPLES = 600
 CHUNK = 4

@@ -8,9 +8,9 @@ import pytest
 
 import debrisjax as dj
 from debrisjax.cli import main
-from debrisjax.io import ConfigError
+from debrisjax.io import ConfigError, SampleStore
+from debrisjax.io._sample_store import MANIFEST, TABLE
 from debrisjax.io._writers import TEMP_PREFIX
-from debrisjax.montecarlo._store import MANIFEST, TABLE, SampleStore
 
 EXAMPLES = dj.io.default_config_path().parent
 DEFAULT = EXAMPLES / "default.toml"

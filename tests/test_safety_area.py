@@ -14,15 +14,17 @@ import pytest
 from debrisjax._constants import G0
 from debrisjax._status import Status
 from debrisjax.cli import main
-from debrisjax.io import ConfigError
+from debrisjax.io import (
+    ConfigError,
+    load_safety_config,
+    read_nominal_trajectory,
+    safety_config_from_dict,
+)
 from debrisjax.safety import (
     GravityTurn,
-    NominalTrajectory,
     PopulationStrip,
     expected_casualties,
-    load_safety_config,
     run_safety_area,
-    safety_config_from_dict,
     safety_summary,
     sample_keys,
 )
@@ -177,7 +179,7 @@ def test_drag_slows_the_ascent_and_csv_matches_the_example():
     vacuum = GravityTurn(**{**ASCENT, "drag_coefficient": 0.0}).simulate(70.0)
     dragged = GravityTurn(**ASCENT).simulate(70.0)
     assert dragged.speed[-1] < vacuum.speed[-1] and dragged.altitude[-1] < vacuum.altitude[-1]
-    table = NominalTrajectory.from_csv(EXAMPLE.parent / "launch_trajectory.csv")
+    table = read_nominal_trajectory(EXAMPLE.parent / "launch_trajectory.csv")
     times = np.r_[1.0, 5.3, np.arange(10.0, 70.0, 3.7)]  # not beside the kick (8 s): a jump
     a, b = table.state_at(times), dragged.state_at(times)
     for key, tolerance in [

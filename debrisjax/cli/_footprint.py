@@ -55,11 +55,11 @@ def register(commands) -> None:
 
 
 def _run(args) -> int:
-    from debrisjax.montecarlo import run_footprint, use_every_core
+    from debrisjax.montecarlo import use_every_core
 
     if args.workers is None and args.scheduler is None:
         use_every_core()  # before JAX's first computation; Dask workers use one core each
-    from debrisjax.io import load_scenario, writable_folder
+    from debrisjax.io import load_scenario, run_footprint, writable_folder
 
     scenario = load_scenario(args.config)
     writable_folder(args.out)  # fail before the simulation, not after
@@ -110,8 +110,7 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
         footprint_statistics,
         impact_grid,
     )
-    from debrisjax.io import atomic_write, write_geojson, write_kml
-    from debrisjax.montecarlo import read_samples
+    from debrisjax.io import atomic_write, read_samples, write_geojson, write_kml
 
     table = read_samples(out, columns=["impact_x", "failure"]).to_pydict()
     ok = np.array(table["failure"]) == ""

@@ -237,8 +237,7 @@ def _simulate(args) -> int:
 def _plot_columns(scenario, flight) -> dict:
     """The columns of `plot_flight`: the trajectory and the exact time derivatives of alpha
     (orders 1-3) and gamma."""
-    from debrisjax import _export_cache
-    from debrisjax._derivatives import trajectory_derivatives
+    from debrisjax import _export_cache, trajectory_derivatives
 
     derivatives = _export_cache.call(
         trajectory_derivatives,

@@ -33,14 +33,13 @@ def register(commands) -> None:
 def _run(args) -> int:
     from tqdm import tqdm
 
-    from debrisjax.io import ConfigError, writable_folder
-    from debrisjax.safety import (
-        expected_casualties,
+    from debrisjax.io import (
+        ConfigError,
         load_safety_config,
-        run_safety_area,
-        safety_summary,
-        write_results,
+        writable_folder,
+        write_safety_results,
     )
+    from debrisjax.safety import expected_casualties, run_safety_area, safety_summary
 
     if args.samples is not None and args.samples < 2:
         raise ConfigError(f"--samples {args.samples}: must be an integer >= 2")
@@ -54,7 +53,7 @@ def _run(args) -> int:
         run = run_safety_area(config, samples=samples, seed=args.seed, progress=bar.update)
     summary = safety_summary(config, run)
     casualties = None if config.population is None else expected_casualties(config, run)
-    paths = write_results(args.out, summary, run, casualties, plots=not args.no_plots)
+    paths = write_safety_results(args.out, summary, run, casualties, plots=not args.no_plots)
     _print(summary, casualties)
     print("wrote:")
     for path in paths:

@@ -103,7 +103,7 @@ def _check_options(args, scenario, metrics) -> None:
 
 def _run(args) -> int:
     from debrisjax import sensitivity as ds
-    from debrisjax._status import status_label
+    from debrisjax import status_label
     from debrisjax.io import writable_folder, write_summary_csv
     from debrisjax.scenario import check_parameter_keys
 
@@ -215,7 +215,7 @@ def _write_markdown(path, scenario, s, rows, fd_step) -> pathlib.Path:
 def _write_linear(path, scenario, linear, mc) -> pathlib.Path:
     """`linear_covariance.json`: J Sigma J^T and, if run, the Monte Carlo comparison."""
     from debrisjax import sensitivity as ds
-    from debrisjax._status import status_label
+    from debrisjax import status_label
     from debrisjax.io import write_json
 
     std = np.sqrt(np.diag(linear.covariance))

@@ -1,5 +1,6 @@
 """The file edge: TOML scenarios with units in, every file format out (summary JSON, trajectory
-and summary CSV). `ConfigError` is the one error of a config value that cannot be used."""
+and summary CSV, GeoJSON/KML footprints, the Parquet store of Monte Carlo runs).
+`ConfigError` is the one error of a config value that cannot be used."""
 
 from .._config_error import ConfigError as ConfigError
 from ._batch import load_scenarios as load_scenarios
@@ -14,11 +15,22 @@ from ._dispersion import read_dispersion as read_dispersion
 from ._files import csv_rows as csv_rows
 from ._files import number_at as number_at
 from ._files import read_text as read_text
+from ._footprint_run import run_footprint as run_footprint
 from ._geodetic_formats import to_geojson as to_geojson
 from ._geodetic_formats import to_kml as to_kml
 from ._geodetic_formats import write_geojson as write_geojson
 from ._geodetic_formats import write_kml as write_kml
 from ._memory import check_fits as check_fits
+from ._safety_config import load_safety_config as load_safety_config
+from ._safety_config import safety_config_from_dict as safety_config_from_dict
+from ._safety_report import safety_rows as safety_rows
+from ._safety_report import write_safety_results as write_safety_results
+from ._safety_tables import read_nominal_trajectory as read_nominal_trajectory
+from ._safety_tables import read_population_strip as read_population_strip
+from ._sample_store import CorruptChunkError as CorruptChunkError
+from ._sample_store import SampleStore as SampleStore
+from ._sample_store import read_manifest as read_manifest
+from ._sample_store import read_samples as read_samples
 from ._schema import flatten as flatten
 from ._sized import output_times as output_times
 from ._units import PARSE_ERRORS as PARSE_ERRORS

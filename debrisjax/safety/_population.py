@@ -2,26 +2,15 @@
 
 The planar model puts every impact on the ground track (cross-range y = 0), so only the density
 on the track enters the expected casualties: give, per cell, the density averaged over a
-cross-range width you judge representative of the (unmodelled) cross-range dispersion.
-
-CSV format (`PopulationStrip.from_csv`): a header naming the columns, units in brackets (no
-unit: SI, people per m^2 for the density), then one row per cell, sorted, not overlapping:
-
-    x_min [km], x_max [km], density [1/km^2]
-    -2, 0, 150
-    0, 5, 0
-
-Gaps between cells and everything outside them have density 0 (sea, uninhabited land).
+cross-range width you judge representative of the (unmodelled) cross-range dispersion. Read
+from CSV by `debrisjax.io.read_population_strip`.
 """
 
 import dataclasses
-import pathlib
 
 import numpy as np
 
-from ._csv import read_columns
-
-COLUMNS = {"x_min": "length", "x_max": "length", "density": "per_area"}
+POPULATION_COLUMNS = {"x_min": "length", "x_max": "length", "density": "per_area"}
 """CSV column -> dimension."""
 
 
@@ -36,7 +25,7 @@ class PopulationStrip:
     source: str = ""
 
     def __post_init__(self):
-        for name in COLUMNS:
+        for name in POPULATION_COLUMNS:
             values = np.asarray(getattr(self, name), dtype=float)
             object.__setattr__(self, name, values)
             if values.ndim != 1 or values.shape != np.shape(self.x_min) or values.size < 1:
@@ -54,17 +43,6 @@ class PopulationStrip:
                 row = int(np.flatnonzero(~ok)[0]) + (name == "x_min")
                 value = float(getattr(self, name)[row])
                 raise ValueError(f"population.{name}[{row}] = {value!r}: {requirement}")
-
-    @classmethod
-    def from_csv(cls, path, key: str = "population.strip") -> "PopulationStrip":
-        """Read the CSV format of the module docstring; `key` names the file in errors."""
-        from .._config_error import ConfigError
-
-        columns = read_columns(pathlib.Path(path), COLUMNS, key)
-        try:
-            return cls(**columns, source=str(path))
-        except ValueError as exc:
-            raise ConfigError(f"{key} = {str(path)!r}: {exc}", key=key) from None
 
     def cell_of(self, x) -> np.ndarray:
         """Index of the cell holding each downrange `x` (k,) [m], -1 outside every cell."""

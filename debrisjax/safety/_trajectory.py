@@ -1,27 +1,12 @@
 """The nominal launch trajectory: the vehicle's planar state against time, interpolated to the
-failure times.
-
-CSV format (`NominalTrajectory.from_csv`): a header row naming the columns, each optionally with
-its unit in brackets (no unit: SI), then one row per time, times strictly increasing:
-
-    time [s], x [km], altitude [km], speed [m/s], flight_path_angle [deg]
-    0, 0, 0, 0, 90
-    1, 0, 0.0105, 21.1, 90
-
-time: since lift-off; x: downrange distance from the launch point; altitude: above mean sea
-level; speed: magnitude of the vehicle's velocity relative to the ground; flight_path_angle:
-of that velocity above the horizontal (rad without a unit, or e.g. [deg]). Other columns are
-ignored; '#' lines are comments.
+failure times (read from CSV by `debrisjax.io.read_nominal_trajectory`).
 """
 
 import dataclasses
-import pathlib
 
 import numpy as np
 
-from ._csv import read_columns
-
-COLUMNS = {
+TRAJECTORY_COLUMNS = {
     "time": "time",
     "x": "length",
     "altitude": "length",
@@ -45,7 +30,7 @@ class NominalTrajectory:
     source: str = ""
 
     def __post_init__(self):
-        for name in COLUMNS:
+        for name in TRAJECTORY_COLUMNS:
             values = np.asarray(getattr(self, name), dtype=float)
             object.__setattr__(self, name, values)
             if values.ndim != 1 or values.shape != np.shape(self.time) or values.size < 2:
@@ -67,17 +52,6 @@ class NominalTrajectory:
                 f"trajectory.speed[{row}] = {float(self.speed[row])!r} m/s: must be >= 0"
             )
 
-    @classmethod
-    def from_csv(cls, path, key: str = "launch.trajectory") -> "NominalTrajectory":
-        """Read the CSV format of the module docstring; `key` names the file in errors."""
-        from .._config_error import ConfigError
-
-        columns = read_columns(pathlib.Path(path), COLUMNS, key)
-        try:
-            return cls(**columns, source=str(path))
-        except ValueError as exc:
-            raise ConfigError(f"{key} = {str(path)!r}: {exc}", key=key) from None
-
     def state_at(self, times) -> dict[str, np.ndarray]:
         """{x, altitude, speed, flight_path_angle: (k,) SI} at `times` (k,) [s], linearly
         interpolated between rows. Raises ValueError for a time outside the table."""
@@ -90,6 +64,6 @@ class NominalTrajectory:
             )
         return {
             name: np.interp(times, self.time, getattr(self, name))
-            for name in COLUMNS
+            for name in TRAJECTORY_COLUMNS
             if name != "time"
         }

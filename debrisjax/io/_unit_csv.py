@@ -9,8 +9,9 @@ import re
 
 import numpy as np
 
-from ..io import ConfigError, csv_rows, number_at, read_text
-from ._units import unit_scale
+from .._config_error import ConfigError
+from ._files import csv_rows, number_at, read_text
+from ._safety_units import unit_scale
 
 _HEADER = re.compile(r"^\s*([A-Za-z_]\w*)\s*(?:\[(.*)\])?\s*$")
 

@@ -3,8 +3,8 @@ density [1/m^2], which `debrisjax.io.parse_quantity` does not cover."""
 
 import math
 
-from ..io import ConfigError, parse_quantity
-from ..io._units import PARSE_ERRORS, registry
+from .._config_error import ConfigError
+from ._units import PARSE_ERRORS, parse_quantity, registry
 
 EXTRA_DIMENSIONS = {
     "force": ("a force", {"kilogram": 1, "meter": 1, "second": -2}, "N", "250 kN"),

@@ -1,5 +1,6 @@
 """The results of a Monte Carlo run on disk: the `samples` table as Parquet chunk files, and a
-manifest that makes the run resumable and checkable.
+manifest that makes the run resumable and checkable (the `debrisjax.montecarlo.ChunkSink` of
+`run_footprint`).
 
     OUT/manifest.json             identity of the run and its completed chunks (see below)
     OUT/samples/chunk-000000.parquet, ...   one file per chunk, rows in sample_id order
@@ -14,20 +15,23 @@ file's sha256. Every file is written to a temporary name and moved into place wi
 `os.replace`, the manifest after its chunk, so a kill at any point leaves a consistent state.
 """
 
+from __future__ import annotations
+
 import hashlib
-import importlib.metadata
 import io
 import json
 import pathlib
 import re
+import typing
 
 import numpy as np
-import pyarrow as pa
-import pyarrow.parquet as pq
 
 from .._config_error import ConfigError
-from ..io._schema import flatten
-from ..io._writers import TEMP_PREFIX, atomic_write
+from ._schema import flatten
+from ._writers import TEMP_PREFIX, atomic_write
+
+if typing.TYPE_CHECKING:  # pyarrow is imported where used: `debrisjax.io` starts every command
+    import pyarrow as pa
 
 MANIFEST = "manifest.json"
 TABLE = "samples"
@@ -37,47 +41,10 @@ FORMAT = 1
 _CHUNK_ENTRY = {"index": int, "file": str, "rows": int, "sha256": str}
 """The keys of a manifest's chunk entry and their JSON types."""
 _CHUNK_FILE = re.compile(r"chunk-\d{6}\.parquet")
-_PACKAGES = ("debrisjax", "jax", "jaxlib", "diffrax", "equinox", "numpy", "pyarrow")
 
 
 class CorruptChunkError(ValueError):
     """A chunk file is missing or does not match the sha256 of the manifest."""
-
-
-def canonical_json(value) -> bytes:
-    """`value` as JSON with sorted keys and no spaces: equal configs give equal bytes."""
-    return json.dumps(value, sort_keys=True, separators=(",", ":")).encode()
-
-
-def config_hash(resolved: dict) -> str:
-    """The sha256 (hex) of the canonical JSON of a resolved config."""
-    return hashlib.sha256(canonical_json(resolved)).hexdigest()
-
-
-def versions() -> dict[str, str]:
-    """Installed versions of the packages that produce or store the results."""
-    out = {}
-    for name in _PACKAGES:
-        try:
-            out[name] = importlib.metadata.version(name)
-        except importlib.metadata.PackageNotFoundError:
-            out[name] = "unknown"
-    return out
-
-
-def run_identity(scenario, seed: int, samples: int, chunk: int, lanes: int) -> dict:
-    """What a resumed run must share with the stored one for equal results (the lanes of a
-    compiled block too: XLA code for another width may round differently)."""
-    return {
-        "config_hash": config_hash(scenario.resolved),
-        "config": scenario.resolved,
-        "derived": sorted(scenario.derived),
-        "seed": int(seed),
-        "samples": int(samples),
-        "chunk": int(chunk),
-        "lanes": int(lanes),
-        "versions": versions(),
-    }
 
 
 class SampleStore:
@@ -135,8 +102,12 @@ class SampleStore:
         """Indices in [0, count) of the chunks not yet completed, in order."""
         return [index for index in range(count) if index not in self.chunks]
 
-    def write(self, index: int, table: pa.Table) -> None:
-        """Store chunk `index` (atomically), then record it in the manifest."""
+    def write(self, index: int, columns: dict[str, np.ndarray], units: dict[str, str]) -> None:
+        """Store chunk `index` ({name: (k,) values}, each with its SI unit in `units`) as a
+        Parquet file (atomically), then record it in the manifest."""
+        import pyarrow.parquet as pq
+
+        table = samples_table(columns, units)
         sink = io.BytesIO()
         pq.write_table(table, sink)
         data = sink.getvalue()
@@ -200,6 +171,9 @@ def read_samples(out, columns: list[str] | None = None) -> pa.Table:
     """The completed rows of the `samples` table of run folder `out`, in sample_id order,
     after checking each chunk file against its sha256 (`CorruptChunkError` if one fails:
     resume the run to recompute it). `columns`: a subset to read (default all)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
     out = pathlib.Path(out)
     tables = []
     for entry in read_manifest(out)["chunks"]:
@@ -218,6 +192,8 @@ def read_samples(out, columns: list[str] | None = None) -> pa.Table:
 
 def samples_table(columns: dict[str, np.ndarray], units: dict[str, str]) -> pa.Table:
     """An Arrow table of `columns` ({name: (k,)}), each field's SI unit in its metadata."""
+    import pyarrow as pa
+
     arrays = [pa.array(values) for values in columns.values()]
     fields = [
         pa.field(name, array.type, metadata={"unit": units.get(name, "")})

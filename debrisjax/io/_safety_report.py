@@ -3,12 +3,11 @@ casualties.json and envelope.png, each written atomically."""
 
 import csv
 import io
-import json
 import pathlib
 
 from .._status import status_label
-from ..io._writers import atomic_write
-from ._envelope import BANDS
+from ..safety import BANDS
+from ._writers import atomic_write, write_json
 
 CSV_COLUMNS = (
     "failure_time_s", "class", "count", "samples", "failed", "impacts", "x_mean_m", "x_std_m",
@@ -16,11 +15,6 @@ CSV_COLUMNS = (
 )  # fmt: skip
 """safety_area.csv: one row per failure time and class, a row 'all' (the hull over classes)
 per failure time and a last row 'overall' (the hull over failure times); lengths in m."""
-
-
-def write_json(path, content: dict) -> pathlib.Path:
-    """`content` as indented JSON (it must hold no NaN or infinity: missing values are null)."""
-    return atomic_write(path, json.dumps(content, indent=2, allow_nan=False) + "\n")
 
 
 def safety_rows(summary: dict) -> list[dict]:
@@ -77,7 +71,7 @@ def write_impacts_csv(path, run) -> pathlib.Path:
     return atomic_write(path, buffer.getvalue())
 
 
-def write_results(
+def write_safety_results(
     out_dir, summary: dict, run, casualties: dict | None, plots: bool
 ) -> list[pathlib.Path]:
     """Write the result files into `out_dir` (created if needed); returns their paths."""
@@ -90,8 +84,7 @@ def write_results(
     if casualties is not None:
         paths.append(write_json(out_dir / "casualties.json", casualties))
     if plots:
-        from ..plotting import plot_envelope
-        from ..plotting._save import save_png
+        from ..plotting import plot_envelope, save_png
 
         paths.append(save_png(plot_envelope(summary), out_dir / "envelope.png"))
     return paths
