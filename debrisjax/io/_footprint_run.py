@@ -65,9 +65,8 @@ def run_footprint(
             key="dispersion",
         )
     out = writable_folder(out, "out")
-    with dask_cluster(
-        workers, scheduler
-    ) as client:  # connect first: a bad scheduler writes nothing
+    # connect first: a bad scheduler writes nothing
+    with dask_cluster(workers, scheduler) as client:
         store = SampleStore(out, run_identity(scenario, seed, samples, chunk, lanes), resume=resume)
         for index, reason in store.dropped:
             warnings.warn(f"{out}: chunk {index}: {reason}; recomputing it", stacklevel=2)

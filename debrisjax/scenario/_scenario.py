@@ -16,6 +16,7 @@ from .. import (
 )
 from .._config_error import ConfigError, core_errors
 from ..distributions import Dispersion, no_dispersion
+from ._parameters import parameters
 
 MODELS = {
     "planar": "PlanarModel",
@@ -66,8 +67,6 @@ class Scenario:
 
     def parameters(self) -> dict[str, float]:
         """Every continuous parameter as {config key path: SI value}; see `build_case`."""
-        from ._parameters import parameters
-
         return parameters(self)
 
     def dynamics(self):
