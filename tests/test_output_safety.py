@@ -8,9 +8,9 @@ import pytest
 
 import debrisjax as dj
 from debrisjax.cli import main
-from debrisjax.io import ConfigError
+from debrisjax.io import ConfigError, SampleStore
+from debrisjax.io._sample_store import MANIFEST, TABLE
 from debrisjax.io._writers import TEMP_PREFIX
-from debrisjax.montecarlo._store import MANIFEST, TABLE, SampleStore
 
 EXAMPLES = dj.io.default_config_path().parent
 DEFAULT = EXAMPLES / "default.toml"
@@ -67,7 +67,7 @@ def _unwritable(kind: str, tmp_path) -> pathlib.Path:
 COMMANDS = {
     "simulate": (
         ["simulate", str(DEFAULT), "--no-plots"],
-        ["debrisjax.io._config.Scenario.simulate"],
+        ["debrisjax.scenario.Scenario.simulate"],
     ),
     "sweep": (
         ["sweep", str(DEFAULT), "--param", "body.aero.CD0", "--values", "0.3,0.4", "--no-plots"],
