@@ -1,50 +1,70 @@
 """debrisjax: differentiable, vectorised simulation of the tumbling fall of rocket debris.
 
 Importing the package enables float64 (`jax_enable_x64`): the solvers' tolerances and the
-ground-event root finder need it.
+ground-event root finder need it. The package imports nothing heavy itself: each name below is
+imported on first use (PEP 562), so that `debrisjax --help` and a config check do not wait for
+JAX. Until JAX is imported, float64 is asked for through its environment variable
+`JAX_ENABLE_X64`, which JAX reads when it is first imported (this process and its children).
 """
 
-import jax as _jax
+import importlib as _importlib
+import os as _os
+import pathlib as _pathlib
+import sys as _sys
 
-_jax.config.update("jax_enable_x64", True)
-
-from ._body import Body as Body  # noqa: E402
-from ._body import default_pitch_inertia as default_pitch_inertia  # noqa: E402
-from ._derivatives import DERIVATIVE_UNITS as DERIVATIVE_UNITS  # noqa: E402
-from ._derivatives import time_derivatives as time_derivatives  # noqa: E402
-from ._derivatives import trajectory_derivatives as trajectory_derivatives  # noqa: E402
-from ._ensemble import simulate_batch as simulate_batch  # noqa: E402
-from ._environment import Environment as Environment  # noqa: E402
-from ._gravity import AbstractGravity as AbstractGravity  # noqa: E402
-from ._gravity import ConstantGravity as ConstantGravity  # noqa: E402
-from ._gravity import InverseSquareGravity as InverseSquareGravity  # noqa: E402
-from ._initial import InitialConditions as InitialConditions  # noqa: E402
-from ._results import Flight as Flight  # noqa: E402
-from ._results import Impact as Impact  # noqa: E402
-from ._results import Trajectory as Trajectory  # noqa: E402
-from ._results import impact_summary as impact_summary  # noqa: E402
-from ._results import invalid_input_key as invalid_input_key  # noqa: E402
-from ._results import regime as regime  # noqa: E402
-from ._simulate import check_inputs as check_inputs  # noqa: E402
-from ._simulate import simulate as simulate  # noqa: E402
-from ._solvers import SOLVERS as SOLVERS  # noqa: E402
-from ._status import Status as Status  # noqa: E402
-from ._wind import AbstractWind as AbstractWind  # noqa: E402
-from ._wind import ConstantWind as ConstantWind  # noqa: E402
-from ._wind import ProfileWind as ProfileWind  # noqa: E402
-from .aero import AbstractAero as AbstractAero  # noqa: E402
-from .aero import ConstantDragAero as ConstantDragAero  # noqa: E402
-from .aero import FullCircleAero as FullCircleAero  # noqa: E402
-from .aero import LinearAero as LinearAero  # noqa: E402
-from .aero import TabulatedAero as TabulatedAero  # noqa: E402
-from .atmosphere import USSA76 as USSA76  # noqa: E402
-from .atmosphere import AbstractAtmosphere as AbstractAtmosphere  # noqa: E402
-from .atmosphere import ConstantDensity as ConstantDensity  # noqa: E402
-from .atmosphere import Exponential as Exponential  # noqa: E402
-from .atmosphere import ScaledAtmosphere as ScaledAtmosphere  # noqa: E402
-from .dynamics import FreefallModel as FreefallModel  # noqa: E402
-from .dynamics import PlanarModel as PlanarModel  # noqa: E402
-from .dynamics import ThirdOrderModel as ThirdOrderModel  # noqa: E402
-from .dynamics import matching_label as matching_label  # noqa: E402
+if "jax" in _sys.modules:
+    _sys.modules["jax"].config.update("jax_enable_x64", True)
+else:
+    _os.environ["JAX_ENABLE_X64"] = "True"
 
 __version__ = "0.1.0"
+
+_EXPORTS = {
+    "._body": ("Body", "default_pitch_inertia"),
+    "._derivatives": ("DERIVATIVE_UNITS", "time_derivatives", "trajectory_derivatives"),
+    "._ensemble": ("simulate_batch",),
+    "._environment": ("Environment",),
+    "._gravity": ("AbstractGravity", "ConstantGravity", "InverseSquareGravity"),
+    "._initial": ("InitialConditions",),
+    "._results": (
+        "Flight",
+        "Impact",
+        "Trajectory",
+        "impact_summary",
+        "invalid_input_key",
+        "regime",
+    ),
+    "._simulate": ("check_inputs", "simulate"),
+    "._solvers": ("SOLVERS",),
+    "._status": ("Status",),
+    "._wind": ("AbstractWind", "ConstantWind", "ProfileWind"),
+    ".aero": ("AbstractAero", "ConstantDragAero", "FullCircleAero", "LinearAero", "TabulatedAero"),
+    ".atmosphere": (
+        "USSA76",
+        "AbstractAtmosphere",
+        "ConstantDensity",
+        "Exponential",
+        "ScaledAtmosphere",
+    ),
+    ".dynamics": ("FreefallModel", "PlanarModel", "ThirdOrderModel", "matching_label"),
+}
+"""Public name -> the module (relative to this package) that defines it."""
+_MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
+_SUBPACKAGES = frozenset(
+    p.name for p in _pathlib.Path(__file__).parent.iterdir() if (p / "__init__.py").is_file()
+)
+__all__ = sorted(_MODULE_OF)
+
+
+def __getattr__(name: str):
+    if name in _MODULE_OF:
+        value = getattr(_importlib.import_module(_MODULE_OF[name], __name__), name)
+        globals()[name] = value  # the next access is a plain attribute lookup
+        return value
+    if name in _SUBPACKAGES:
+        return _importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__, *_SUBPACKAGES})

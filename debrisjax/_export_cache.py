@@ -6,17 +6,20 @@ keeps the traced program of a function, serialised by `jax.export`, in a file na
 of everything that changes the program, and on later runs deserialises it instead of tracing:
 
 - the function's module and name, and the SHA-256 of every source file of debrisjax;
-- the versions of jax, jaxlib, diffrax, equinox, optimistix, lineax and numpy, the backend,
-  `jax_enable_x64` and equinox's EQX_ON_ERROR;
+- the versions of jax, jaxlib, diffrax, equinox, optimistix, lineax and numpy, the backend and
+  `jax_enable_x64`;
 - the arguments' structure: every class and field name, every non-array value exactly (floats
   by `float.hex`; they are constants of the program), and the shape, dtype and weak type of
   every array (an argument of the program).
 
 The arguments are split as `equinox.filter_jit` splits them (arrays are traced, everything else
-is static), so the cached program is the one the uncached call runs. Any failure (an argument
-the key cannot describe, a program jax.export cannot serialise, e.g. with EQX_ON_ERROR=raise
-host callbacks, an unreadable or stale file) falls back to calling the function itself; the
-cache is off where an export could not succeed (see `enabled`).
+is static), so the cached program is the one the uncached call runs. Equinox's runtime checks
+(`eqx.error_if`, in diffrax and optimistix) are host callbacks by default, which jax.export
+cannot serialise: inside `call`, and only there, they are traced as NaN outputs instead
+(`errors_as_nan`), cached or not, and a fall whose state turns NaN ends with the status
+"solver_failure". Any failure (an argument the key cannot describe, a program jax.export cannot
+serialise, an unreadable or stale file) falls back to calling the function itself; the cache
+is off where an export could not succeed (see `enabled`).
 A program without LAPACK calls is called without jaxlib's LAPACK initialisation, which
 `Exported.call` would otherwise run on CPU (`_lapack_initialisation`).
 DEBRISJAX_EXPORT_CACHE=0 turns the cache off. Files are written atomically. Serialisation
@@ -52,16 +55,27 @@ class _Uncacheable(Exception):
 
 
 def enabled() -> bool:
-    """Off with DEBRISJAX_EXPORT_CACHE=0, without `flatbuffers` (jax.export cannot serialise)
-    and with EQX_ON_ERROR=raise (its host callbacks cannot be exported): a failing export
-    would cost a second tracing on every run."""
-    import equinox._errors as eqx_errors
-
+    """Off with DEBRISJAX_EXPORT_CACHE=0 and without `flatbuffers` (jax.export cannot
+    serialise): a failing export would cost a second tracing on every run."""
     return (
         os.environ.get(ENABLE_ENV, "1") != "0"
         and importlib.util.find_spec("flatbuffers") is not None
-        and eqx_errors.EQX_ON_ERROR != "raise"
     )
+
+
+@contextlib.contextmanager
+def errors_as_nan():
+    """Within the block, equinox traces its runtime checks as NaN outputs (its EQX_ON_ERROR
+    "nan", set on equinox's module for the block only: equinox has no public way to scope it)
+    instead of host callbacks."""
+    import equinox._errors as eqx_errors
+
+    previous = eqx_errors.EQX_ON_ERROR
+    eqx_errors.EQX_ON_ERROR = "nan"
+    try:
+        yield
+    finally:
+        eqx_errors.EQX_ON_ERROR = previous
 
 
 def _fallback(function, args, kwargs, reason: BaseException):
@@ -82,8 +96,6 @@ def default_folder() -> pathlib.Path | None:
 
 @functools.cache
 def _environment() -> str:
-    import equinox._errors as eqx_errors
-
     root = pathlib.Path(__file__).resolve().parent
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
@@ -101,7 +113,6 @@ def _environment() -> str:
             "versions": versions,
             "backend": jax.default_backend(),
             "x64": bool(jax.config.jax_enable_x64),
-            "eqx_on_error": str(eqx_errors.EQX_ON_ERROR),
         },
         sort_keys=True,
     )
@@ -270,8 +281,14 @@ def _lapack_initialisation(needed: bool):
 
 
 def call(function, *args, cache_folder=None, **kwargs):
-    """`function(*args, **kwargs)`, with its traced program cached on disk in `cache_folder`
-    (default `default_folder()`): identical results, without the tracing on later runs."""
+    """`function(*args, **kwargs)` under `errors_as_nan`, with its traced program cached on disk
+    in `cache_folder` (default `default_folder()`): identical results, cached or not, without
+    the tracing on later runs."""
+    with errors_as_nan():
+        return _cached_call(function, args, kwargs, cache_folder)
+
+
+def _cached_call(function, args, kwargs, cache_folder):
     folder = pathlib.Path(cache_folder) if cache_folder is not None else default_folder()
     if folder is None or not enabled():
         return function(*args, **kwargs)

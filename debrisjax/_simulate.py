@@ -470,7 +470,7 @@ def _solve_segments(
             y_next,
             ended | (code >= 0),
             climbing & ~new_apogee,
-            used + (active & restart),
+            used + (active & restart).astype(int),
             jnp.where(active & (code >= 0), code, status),
             jnp.where(new_apogee, t1, t_apo),
             jax.tree_util.tree_map(lambda a, b: jnp.where(new_apogee, a, b), y1, y_apo),

@@ -3,13 +3,14 @@
 import os
 import pathlib
 
+import jax
 from hypothesis import settings
 
-os.environ.setdefault("EQX_ON_ERROR", "nan")  # lets the persistent compilation cache work
-
-import jax  # noqa: E402
-
 jax.config.update("jax_enable_x64", True)
+# Strict promotion: a silent float32 <-> float64 or int <-> float mix, or an implicit
+# broadcast between arrays of different ranks, is an error in the tests.
+jax.config.update("jax_numpy_dtype_promotion", "strict")
+jax.config.update("jax_numpy_rank_promotion", "raise")
 _CACHE = pathlib.Path(__file__).resolve().parent.parent / ".jax_cache"
 jax.config.update("jax_compilation_cache_dir", str(_CACHE))
 jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.5)

@@ -72,7 +72,7 @@ def _spline(x: np.ndarray, coefficients: np.ndarray, z: Array) -> Array:
     if not np.allclose(np.diff(x), spacing, rtol=1e-12, atol=0.0):
         raise ValueError("_spline needs evenly spaced knots")
     i = jnp.clip(jnp.floor((z - x[0]) / spacing).astype(int), 0, x.shape[0] - 2)
-    t = z - (x[0] + i * spacing)
+    t = z - (x[0] + i.astype(z.dtype) * spacing)
     c = jnp.asarray(coefficients)[i]
     return c[..., 0] + t * (c[..., 1] + t * (c[..., 2] + t * c[..., 3]))
 
@@ -101,7 +101,8 @@ def _lower(z: Array) -> tuple[Array, Array, Array]:
     """Molecular-scale temperature T_M [K], pressure [Pa], M/M0 [-] for 0 <= z <= 86 km."""
     h = R0 * z / (R0 + z)  # geopotential height [m']
     # Layer index by comparison with the six inner bases (no search loop in the compiled step).
-    i = jnp.sum(h[..., None] >= jnp.asarray(_H_BASE[1:7]), axis=-1)
+    bases = jnp.expand_dims(jnp.asarray(_H_BASE[1:7]), tuple(range(h.ndim)))  # same rank
+    i = jnp.sum(h[..., None] >= bases, axis=-1)
     h_b, t_b = jnp.asarray(_H_BASE)[i], jnp.asarray(_T_BASE)[i]
     p_b, lapse = jnp.asarray(_P_BASE)[i], jnp.asarray(_LAPSE)[i]
     t_m = t_b + lapse * (h - h_b)

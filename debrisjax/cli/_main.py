@@ -1,26 +1,24 @@
 """The `debrisjax` command line: `simulate [CONFIG] --out DIR`, `validate CONFIG`, `--version`.
 
 Exit codes: 0 success, 1 the simulation ended without impact (status printed), 2 config or
-usage error (one `error: ...` line on stderr, no traceback).
+usage error, 3 a runtime check inside a compiled program failed (equinox's `error_if`, e.g. in
+diffrax; a bug or an input no check caught): one `error: ...` line on stderr, no traceback.
 """
 
+import argparse
+import atexit
+import contextlib
+import importlib.metadata
+import logging
 import os
+import pathlib
+import re
+import sys
+import tomllib
+import typing
+import warnings
 
-# Before jax/equinox are imported: with equinox's default EQX_ON_ERROR=raise the compiled solve
-# holds a host callback and JAX's persistent compilation cache never takes effect.
-os.environ.setdefault("EQX_ON_ERROR", "nan")
-
-import argparse  # noqa: E402
-import atexit  # noqa: E402
-import contextlib  # noqa: E402
-import importlib.metadata  # noqa: E402
-import pathlib  # noqa: E402
-import sys  # noqa: E402
-import tomllib  # noqa: E402
-import typing  # noqa: E402
-import warnings  # noqa: E402
-
-from ._figure_process import FigureError, FigureProcess  # noqa: E402
+from ._figure_process import FigureError, FigureProcess
 
 _EXTRA_COMMANDS = []
 """Functions `register(subparsers)` of the commands defined in their own modules; each adds its
@@ -92,7 +90,6 @@ def _enable_compilation_cache() -> None:
     ~/.cache/debrisjax/jax (under $XDG_CACHE_HOME if set)."""
     import jax
 
-    _errors_as_nan()
     folder = os.environ.get(CACHE_ENV)
     if not folder and jax.config.jax_compilation_cache_dir:
         return
@@ -104,13 +101,15 @@ def _enable_compilation_cache() -> None:
     jax.config.update("jax_persistent_cache_min_entry_size_bytes", 0)
 
 
-def _errors_as_nan() -> None:
-    """`debrisjax.cli` is imported after `debrisjax`, hence after equinox read EQX_ON_ERROR:
-    if the user set no EQX_ON_ERROR and equinox took its default, switch it to 'nan'."""
-    import equinox._errors as eqx_errors
-
-    if os.environ.get("EQX_ON_ERROR") == "nan" and eqx_errors.EQX_ON_ERROR == "raise":
-        eqx_errors.EQX_ON_ERROR = "nan"
+def _quiet_runtime_checks() -> None:
+    """JAX logs a failed host callback with its traceback (logger `jax._src.callback`) before
+    raising it again as a `JaxRuntimeError`; a failed equinox runtime check is reported by
+    `main` as one `error:` line instead. Other callbacks' failures are still logged."""
+    logging.getLogger("jax._src.callback").addFilter(
+        lambda record: not (
+            record.exc_info and type(record.exc_info[1]).__name__ == "_EquinoxRuntimeError"
+        )
+    )
 
 
 def _plain_warnings() -> None:
@@ -118,13 +117,23 @@ def _plain_warnings() -> None:
     warnings.formatwarning = lambda message, *args, **kwargs: f"warning: {message}\n"
 
 
-def _fail(message: str) -> int:
-    """Print `message` as one `error:` line of at most `MAX_ERROR_CHARS`; the exit code 2."""
+def _fail(message: str, code: int = 2) -> int:
+    """Print `message` as one `error:` line of at most `MAX_ERROR_CHARS`; the exit `code`."""
     line = " ".join(message.split())
     if len(line) > MAX_ERROR_CHARS:
         line = line[: MAX_ERROR_CHARS - 3] + "..."
     print(f"error: {line}", file=sys.stderr)
-    return 2
+    return code
+
+
+def _runtime_check_message(exc: RuntimeError) -> str | None:
+    """The message of the failed equinox runtime check behind a JAX runtime error, or None if
+    `exc` is not a JAX runtime error."""
+    jax = sys.modules.get("jax")
+    if jax is None or not isinstance(exc, jax.errors.JaxRuntimeError):
+        return None
+    found = re.search(r"EquinoxRuntimeError: (.+?)(?:\n\s*\n|$)", str(exc), re.S)
+    return (found.group(1) if found else str(exc).splitlines()[0]).strip()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -135,6 +144,7 @@ def main(argv: list[str] | None = None) -> int:
         return exc.code if isinstance(exc.code, int) else 2
     _enable_compilation_cache()
     _plain_warnings()
+    _quiet_runtime_checks()
     from debrisjax.io import ConfigError
 
     try:
@@ -153,6 +163,11 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     except OSError as exc:
         return _fail(f"cannot write the results: {exc}")
+    except RuntimeError as exc:
+        message = _runtime_check_message(exc)
+        if message is None:
+            raise
+        return _fail(f"a runtime check in the compiled solve failed: {message}", code=3)
 
 
 def console_main() -> typing.NoReturn:

@@ -11,8 +11,6 @@ import json
 import pathlib
 import sys
 
-import numpy as np
-
 
 def register(commands) -> None:
     """Add the `sensitivity` sub-command."""
@@ -103,6 +101,8 @@ def _check_options(args, scenario, metrics) -> None:
 
 
 def _run(args) -> int:
+    import numpy as np
+
     from debrisjax import sensitivity as ds
     from debrisjax._status import status_label
     from debrisjax.io._parameters import check_parameter_keys
@@ -215,6 +215,8 @@ def _write_markdown(path, scenario, s, rows, fd_step) -> pathlib.Path:
 
 def _write_linear(path, scenario, linear, mc) -> pathlib.Path:
     """`linear_covariance.json`: J Sigma J^T and, if run, the Monte Carlo comparison."""
+    import numpy as np
+
     from debrisjax import sensitivity as ds
     from debrisjax._status import status_label
     from debrisjax.io._writers import _finite_or_none, atomic_write

@@ -10,8 +10,6 @@ import copy
 import pathlib
 import re
 
-import numpy as np
-
 TRAJECTORY_CHUNK = 256
 """Values whose trajectories `--all-trajectories` solves and writes per step."""
 
@@ -132,6 +130,8 @@ def _resolved_number(scenario, param: str) -> float:
 
 
 def _run(args) -> int:
+    import numpy as np
+
     from debrisjax.io._writers import writable_folder, write_summary_csv
     from debrisjax.montecarlo import use_every_core
 
@@ -191,6 +191,8 @@ class _Kept:
         self.metrics = {"impact range x [km]": [], "impact time [s]": [], "impact speed [m/s]": []}
 
     def add(self, start: int, columns: dict, rows: list[dict]) -> None:
+        import numpy as np
+
         self.metrics["impact range x [km]"].append(np.asarray(columns["x"]) / 1e3)
         self.metrics["impact time [s]"].append(np.asarray(columns["time"], dtype=float))
         self.metrics["impact speed [m/s]"].append(np.asarray(columns["speed"], dtype=float))
@@ -214,6 +216,8 @@ def _rows(sweep, column: str, kept: _Kept):
 
 def _plots(sweep, unit: str, kept: _Kept, times, out) -> list[pathlib.Path]:
     """trajectories.png and time_histories.png of the shown values, sweep_metrics.png of all."""
+    import numpy as np
+
     from debrisjax.plotting import plot_overlay, plot_sweep
 
     from . import _sweep_run
