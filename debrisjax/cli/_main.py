@@ -106,8 +106,8 @@ def _quiet_runtime_checks() -> None:
     raising it again as a `JaxRuntimeError`; a failed equinox runtime check is reported by
     `main` as one `error:` line instead. Other callbacks' failures are still logged."""
     logging.getLogger("jax._src.callback").addFilter(
-        lambda record: not (
-            record.exc_info and type(record.exc_info[1]).__name__ == "_EquinoxRuntimeError"
+        lambda record: (
+            not (record.exc_info and type(record.exc_info[1]).__name__ == "_EquinoxRuntimeError")
         )
     )
 
