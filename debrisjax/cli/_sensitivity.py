@@ -10,8 +10,6 @@ nominal fall did not reach the ground, 2 config or usage error.
 import pathlib
 import sys
 
-import numpy as np
-
 
 def register(commands) -> None:
     """Add the `sensitivity` sub-command."""
@@ -102,6 +100,8 @@ def _check_options(args, scenario, metrics) -> None:
 
 
 def _run(args) -> int:
+    import numpy as np
+
     from debrisjax import sensitivity as ds
     from debrisjax import status_label
     from debrisjax.io import writable_folder, write_summary_csv
@@ -214,6 +214,8 @@ def _write_markdown(path, scenario, s, rows, fd_step) -> pathlib.Path:
 
 def _write_linear(path, scenario, linear, mc) -> pathlib.Path:
     """`linear_covariance.json`: J Sigma J^T and, if run, the Monte Carlo comparison."""
+    import numpy as np
+
     from debrisjax import sensitivity as ds
     from debrisjax import status_label
     from debrisjax.io import write_json
