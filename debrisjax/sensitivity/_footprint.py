@@ -60,7 +60,7 @@ def _compiled(scenario, metric: str, statistic: str, kind: str):
 
     def ensemble(dispersion, keys):
         values, ok = jax.vmap(one, in_axes=(None, 0))(dispersion, keys)
-        count = jnp.sum(ok)
+        count = jnp.sum(ok).astype(values.dtype)
         mean = jnp.sum(jnp.where(ok, values, 0.0)) / count
         if statistic == "mean":
             out = mean
