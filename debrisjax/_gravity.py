@@ -22,6 +22,10 @@ class AbstractGravity(eqx.Module):
         """The inputs with a valid range (`debrisjax._ranges`), paths relative to the model."""
 
     @abc.abstractmethod
+    def is_uniform(self) -> bool:
+        """True when g is the same at every altitude, whatever the values of the fields."""
+
+    @abc.abstractmethod
     def ballistic_apogee(self, z: ArrayLike, w: ArrayLike) -> Float[Array, "..."]:
         """Highest altitude [m] reached in vacuum from altitude z [m] at vertical speed
         w >= 0 [m/s] (inf when the body escapes)."""
@@ -37,6 +41,9 @@ class ConstantGravity(AbstractGravity):
 
     def checked_fields(self) -> tuple[Checked, ...]:
         return (Checked("simulation.g0", "g0"),)
+
+    def is_uniform(self) -> bool:
+        return True
 
     def __call__(self, z: ArrayLike) -> Float[Array, "..."]:
         return self.g0 + 0.0 * z
@@ -57,6 +64,9 @@ class InverseSquareGravity(AbstractGravity):
 
     def checked_fields(self) -> tuple[Checked, ...]:
         return (Checked("simulation.g0", "g0"), Checked("simulation.earth_radius", "radius"))
+
+    def is_uniform(self) -> bool:
+        return False
 
     def __call__(self, z: ArrayLike) -> Float[Array, "..."]:
         return self.g0 * (self.radius / (self.radius + z)) ** 2

@@ -26,6 +26,10 @@ class AbstractWind(eqx.Module):
     def checked_fields(self) -> tuple[Checked, ...]:
         """The inputs with a valid range (`debrisjax._ranges`), paths relative to the wind."""
 
+    @abc.abstractmethod
+    def is_constant(self) -> bool:
+        """True when W is known to be the same at every altitude."""
+
 
 class ConstantWind(AbstractWind):
     """The same wind W at every altitude (W = 0: still air)."""
@@ -37,6 +41,9 @@ class ConstantWind(AbstractWind):
 
     def checked_fields(self) -> tuple[Checked, ...]:
         return (Checked("wind.speed", "speed"),)
+
+    def is_constant(self) -> bool:
+        return True
 
     def max_speed(self) -> Float[Array, ""]:
         return jnp.abs(jnp.asarray(self.speed, float))
@@ -73,6 +80,13 @@ class ProfileWind(AbstractWind):
 
     def max_speed(self) -> Float[Array, ""]:
         return jnp.max(jnp.abs(self.speeds))
+
+    def is_constant(self) -> bool:
+        """True when the speeds are concrete and all equal (traced speeds may vary)."""
+        if not is_concrete(self.speeds):
+            return False
+        speeds = np.asarray(self.speeds, float)
+        return bool(np.all(speeds == speeds[0]))
 
     def covers(self, z: ArrayLike) -> Array:
         """True where `z` [m] lies inside the tabulated altitudes."""

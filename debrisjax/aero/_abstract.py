@@ -29,11 +29,21 @@ class AbstractAero(eqx.Module):
     ) -> tuple[Float[Array, "..."], Float[Array, "..."], Float[Array, "..."]]:
         """Lift, drag and pitching-moment coefficients at angle of attack `alpha` [rad]."""
 
+    @abc.abstractmethod
     def coefficients_at(
         self, sin_alpha: ArrayLike, cos_alpha: ArrayLike
     ) -> tuple[Float[Array, "..."], Float[Array, "..."], Float[Array, "..."]]:
         """`coefficients` at the angle of attack whose sine and cosine are given (a unit
-        vector). This default recovers alpha by atan2; a law of sin and cos alone overrides
-        it and spares the planar equations an atan2 and two trigonometric calls per
-        evaluation."""
+        vector): what the planar equations call. A law of sin and cos alone (`FullCircleAero`)
+        spares them an atan2 and two trigonometric calls per evaluation."""
+
+
+class AbstractAlphaAero(AbstractAero):
+    """An aerodynamic model given as a law of the angle of attack itself: `coefficients_at`
+    recovers alpha by atan2."""
+
+    def coefficients_at(
+        self, sin_alpha: ArrayLike, cos_alpha: ArrayLike
+    ) -> tuple[Float[Array, "..."], Float[Array, "..."], Float[Array, "..."]]:
+        """`coefficients` at alpha = atan2(sin_alpha, cos_alpha) [rad]."""
         return self.coefficients(jnp.arctan2(sin_alpha, cos_alpha))

@@ -7,7 +7,7 @@ import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
 
 from .._ranges import Checked, check_all
-from ._abstract import AbstractAero
+from ._abstract import AbstractAlphaAero
 
 
 def _as_float(x) -> Array:
@@ -15,7 +15,7 @@ def _as_float(x) -> Array:
 
 
 @final
-class ConstantDragAero(AbstractAero):
+class ConstantDragAero(AbstractAlphaAero):
     """Tumble-averaged body with ballistic coefficient m / (C_D S):
 
         C_L = 0,    C_D = CD,    C_M = 0,    CMq = 0

@@ -16,7 +16,7 @@ def _as_float(x) -> Array:
 
 @final
 class FullCircleAero(AbstractAero):
-    """Parametric full-circle coefficients, 2*pi-periodic in alpha [rad] (MODEL.md section 4).
+    """Parametric full-circle coefficients, 2*pi-periodic in alpha [rad] (docs/model.md section 4).
 
         C_L = CL_alpha sin(a) cos(a)                        lift of the normal force CL_alpha sin(a)
         C_D = CD0 + CL_alpha sin^2(a) + CW sin^2(a) |sin(a)|    friction + induced + cross-flow wake

@@ -7,7 +7,7 @@ import jax.numpy as jnp
 from jaxtyping import Array, ArrayLike, Float
 
 from .._ranges import Checked, check_all
-from ._abstract import AbstractAero
+from ._abstract import AbstractAlphaAero
 
 
 def _as_float(x) -> Array:
@@ -15,13 +15,14 @@ def _as_float(x) -> Array:
 
 
 @final
-class LinearAero(AbstractAero):
+class LinearAero(AbstractAlphaAero):
     """Small-angle laws, linear in alpha [rad] and NOT periodic:
 
         C_L = CL_alpha a,    C_D = CD0,    C_M = CM_alpha a
 
     Valid only for small angles of attack; it is the model of the small-angle analytic solution
-    (MODEL.md section 5) and of the tests that use it. Use `FullCircleAero` for tumbling bodies.
+    (docs/model.md section 3c) and of the tests that use it. Use `FullCircleAero` for tumbling
+    bodies.
 
     Fields: `CD0` >= 0; `CL_alpha` >= 0 [1/rad]; `CM_alpha` [1/rad] (< 0 statically stable);
     `CMq` <= 0 pitch damping (dimensionless).

@@ -10,7 +10,7 @@ from jaxtyping import Array, ArrayLike, Float
 
 from .._ranges import Checked, check_all
 from .._validation import is_concrete
-from ._abstract import AbstractAero
+from ._abstract import AbstractAlphaAero
 from ._spline import evaluate, periodic_spline
 from ._table_checks import check_spline_drag, check_symmetry, full_circle, mirror
 from ._table_csv import COLUMNS, read_table_csv
@@ -21,7 +21,7 @@ def _as_float(x) -> Array:
 
 
 @final
-class TabulatedAero(AbstractAero):
+class TabulatedAero(AbstractAlphaAero):
     """Coefficients from a table over the full circle of alpha, each column (C_L, C_D, C_M)
     interpolated by a periodic cubic spline: C2 everywhere, period 2*pi, error O(h^4).
 

@@ -28,6 +28,11 @@ class AbstractAtmosphere(eqx.Module):
         """The inputs with a valid range (`debrisjax._ranges`), paths relative to the model."""
 
     @abc.abstractmethod
+    def is_uniform(self) -> bool:
+        """True when the air is the same at every altitude (d rho/dZ = 0), whatever the values
+        of the model's fields (which may be traced)."""
+
+    @abc.abstractmethod
     def density(self, z: ArrayLike) -> Float[Array, "..."]:
         """Air density [kg/m^3]."""
 

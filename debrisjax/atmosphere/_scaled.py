@@ -25,6 +25,10 @@ class ScaledAtmosphere(AbstractAtmosphere):
             "base", self.base.checked_fields()
         )
 
+    def is_uniform(self) -> bool:
+        """Uniform where the base is (a constant factor keeps d rho/dZ = 0)."""
+        return self.base.is_uniform()
+
     @property
     def z_min(self) -> float:
         return self.base.z_min

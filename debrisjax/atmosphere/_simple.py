@@ -53,6 +53,9 @@ class ConstantDensity(AbstractAtmosphere):
             Checked("atmosphere.temperature", "air_temperature"),
         )
 
+    def is_uniform(self) -> bool:
+        return True
+
     def density(self, z: ArrayLike) -> Float[Array, "..."]:
         """Air density [kg/m^3]: `rho` everywhere."""
         return jnp.zeros_like(_clamp(z, self.z_min, self.z_max)) + self.rho
@@ -93,6 +96,9 @@ class Exponential(AbstractAtmosphere):
             Checked("atmosphere.density", "rho0"),
             Checked("atmosphere.scale_height", "scale_height"),
         )
+
+    def is_uniform(self) -> bool:
+        return False
 
     def density(self, z: ArrayLike) -> Float[Array, "..."]:
         """Air density [kg/m^3]: rho0 exp(-z/scale_height)."""

@@ -172,6 +172,9 @@ class USSA76(AbstractAtmosphere):
     def checked_fields(self) -> tuple:
         return ()
 
+    def is_uniform(self) -> bool:
+        return False
+
     def __check_init__(self):
         top = 1.0e6
         check_range("atmosphere.z_min", self.z_min, low=0.0, high=top, low_inclusive=True, unit="m")
