@@ -9,8 +9,9 @@ of everything that changes the program, and on later runs deserialises it instea
 - the versions of jax, jaxlib, diffrax, equinox, optimistix, lineax and numpy, the backend,
   `jax_enable_x64` and equinox's EQX_ON_ERROR;
 - the arguments' structure: every class and field name, every non-array value exactly (floats
-  by `float.hex`; they are constants of the program), and the shape, dtype and weak type of
-  every array (an argument of the program).
+  by `float.hex`; they are constants of the program; functions by module and name, e.g. a
+  step-size controller's norm), and the shape, dtype and weak type of every array (an
+  argument of the program).
 
 The arguments are split as `equinox.filter_jit` splits them (arrays are traced, everything else
 is static), so the cached program is the one the uncached call runs. Any failure (an argument
@@ -30,6 +31,7 @@ import hashlib
 import importlib
 import importlib.metadata
 import importlib.util
+import inspect
 import json
 import os
 import pathlib
@@ -128,6 +130,8 @@ def _describe(x):
         if not all(isinstance(k, str) for k in x):
             raise _Uncacheable("dict keys must be strings")
         return {"dict": {k: _describe(v) for k, v in sorted(x.items())}}
+    if inspect.isfunction(x) or inspect.isbuiltin(x):  # e.g. a step-size controller's norm
+        return {"function": _qualified_name(x)}
     if dataclasses.is_dataclass(x) and not isinstance(x, type):
         return {
             "class": _class_name(type(x)),
@@ -140,6 +144,14 @@ def _class_name(cls) -> str:
     if "<locals>" in cls.__qualname__:
         raise _Uncacheable(f"local class {cls.__qualname__}")
     return f"{cls.__module__}:{cls.__qualname__}"
+
+
+def _qualified_name(function) -> str:
+    """module:name of a function defined at a module's top level (a lambda or a local
+    function is not named stably)."""
+    if "<" in function.__qualname__:
+        raise _Uncacheable(f"unnamed function {function.__qualname__}")
+    return f"{function.__module__}:{function.__qualname__}"
 
 
 def _encode(x, leaves: list):

@@ -1,55 +1,48 @@
 """`simulate`: one body's fall from release to ground impact, on diffrax."""
 
-from typing import NamedTuple
-
 import diffrax
 import equinox as eqx
 import jax
 import jax.numpy as jnp
 import numpy as np
 import optimistix as optx
-from jaxtyping import Array, PyTree
+from jaxtyping import Array
 
 from ._angles import unwrap_series, wrap_angle
 from ._body import Body
 from ._environment import Environment
-from ._gravity import AbstractGravity, ConstantGravity
 from ._initial import InitialConditions
 from ._ranges import Checked, check, check_all, first_invalid, sanitized, under
 from ._results import Flight, Impact, Trajectory
+from ._segments import Fall, SolveEnds, solve_segments
 from ._solver_choice import choose_solver
 from ._solvers import resolve_solver
 from ._status import Status
 from ._validation import is_concrete
-from ._wind import AbstractWind, ConstantWind
-from .atmosphere import USSA76, AbstractAtmosphere
 from .dynamics import AbstractModel, PlanarModel
-
-_APOGEE, _SKIPPED = -1, -2  # phase codes beside the `Status` values
-_IDLE_SPAN = 1e-6  # [s] span of a segment that has nothing left to integrate
 
 DEFAULT_ROOT_FINDER = optx.Bisection(rtol=1e-12, atol=1e-9, flip=True)
 """Root finder of the ground and apogee events. It stops when the bracket is below
 1e-9 s + 1e-12 t AND the event function (altitude [m] or vertical speed [m/s]) is below 1e-9;
 tighter absolute values are lost to round-off and end in a root-finder failure. Bisection also
-works under pmap and shard_map (Newton did not, PERFORMANCE_NOTES.md); gradients come from the
-implicit function theorem either way. `flip=True`: every event is a down-crossing (diffrax also
-feeds the root finder a decreasing function for batch elements without an event), so the
-bracket needs no sign check, which would fail on those elements under vmap."""
+works under pmap and shard_map (Newton does not); gradients come from the implicit function
+theorem either way. `flip=True`: every event is a down-crossing (diffrax also feeds the root
+finder a decreasing function for batch elements without an event), so the bracket needs no
+sign check, which would fail on those elements under vmap."""
+
+DEFAULT_CONTROLLER = diffrax.PIDController(rtol=1e-8, atol=1e-8)
+"""The step-size controller of `simulate` unless given: diffrax's adaptive (integral)
+controller at rtol = atol = 1e-8."""
 
 
 def simulate(
     body: Body,
     initial: InitialConditions,
+    environment: Environment = Environment(),
     *,
-    atmosphere: AbstractAtmosphere = USSA76(),
-    wind: AbstractWind = ConstantWind(0.0),
-    gravity: AbstractGravity = ConstantGravity(),
-    ground_altitude=0.0,
     model: AbstractModel = PlanarModel(),
     solver="tsit5",
-    rtol=1e-8,
-    atol=1e-8,
+    stepsize_controller: diffrax.AbstractStepSizeController = DEFAULT_CONTROLLER,
     max_time=3600.0,
     saveat=None,
     max_steps: int = 65536,
@@ -61,40 +54,43 @@ def simulate(
     **Arguments:**
 
     - `body`, `initial`: the fragment and its release state.
-    - `atmosphere`, `wind`, `gravity`, `ground_altitude` [m]: the environment.
+    - `environment`: atmosphere, wind, gravity and ground altitude [m] (default: USSA76, still
+      air, uniform gravity, ground at 0 m).
     - `model`: equations of motion (default the exact planar model; also `FreefallModel`,
       `ThirdOrderModel`); its hooks `check_environment` and `extra_event` (see
       `AbstractModel`) refuse environments and add events such as branch points.
     - `solver`: a name in `debrisjax.SOLVERS` ("tsit5", "dopri8", "kvaerno5", "rodas5p", ...), a
       diffrax solver, or "auto" (tsit5 or rodas5p from the stiffness of the body at release,
-      `debrisjax._solver_choice`; concrete inputs only); adaptive PID step-size control with
-      relative/absolute tolerances `rtol`, `atol`.
+      `debrisjax._solver_choice`; concrete inputs only).
+    - `stepsize_controller`: an adaptive diffrax controller with `rtol` and `atol` fields
+      (default `diffrax.PIDController(rtol=1e-8, atol=1e-8)`). Its tolerances are checked
+      inputs (`simulation.rtol`, `simulation.atol`); a controller without them (e.g.
+      `diffrax.ConstantStepSize`, which would also need a first step) is refused with
+      `ValueError`.
     - `max_time` [s]: the fall is abandoned (status "max_time") at this time.
     - `saveat`: `None` (impact summary only), an output step [s], or a 1-D array of times [s].
     - `max_steps`: solver steps allowed in each segment (ascent, descent and, for a model with
       an extra event, each stretch between restarts).
     - `adjoint`: diffrax adjoint; `diffrax.ForwardMode()` for `jax.jacfwd`/`jax.jvp`, the default
       `RecursiveCheckpointAdjoint` for `jax.grad`.
+    - `root_finder`: of the ground, apogee and extra events (default `DEFAULT_ROOT_FINDER`).
 
     **Returns:** a `Flight` with `impact` (an `Impact`) and `trajectory` (a `Trajectory`, or
     `None` when `saveat` is `None`). Failures are statuses, never exceptions: the function
     works under `jax.vmap` over bodies and initial states, and under `jax.grad`/`jax.jacfwd`.
     Concrete out-of-range inputs raise `ValueError` naming the field.
     """
-    env = Environment(atmosphere, wind, gravity, ground_altitude)
-    check_inputs(initial, env, rtol, atol, max_time)
-    model.check_environment(env)  # e.g. FreefallModel refuses wind shear, non-uniform gravity
+    check_inputs(initial, environment, stepsize_controller=stepsize_controller, max_time=max_time)
+    model.check_environment(environment)  # e.g. FreefallModel refuses wind shear
     if isinstance(solver, str) and solver.lower() == "auto":
-        solver = choose_solver(model, body, initial, env)
-    times = _output_times(saveat, max_time)
+        solver = choose_solver(model, body, initial, environment)
     return _simulate(
         body,
         initial,
-        env,
-        jnp.asarray(rtol, float),
-        jnp.asarray(atol, float),
+        environment,
+        _with_array_tolerances(stepsize_controller),
         jnp.asarray(max_time, float),
-        times,
+        _output_times(saveat, max_time),
         model=model,
         solver=resolve_solver(solver),
         max_steps=max_steps,
@@ -103,14 +99,37 @@ def simulate(
     )
 
 
-def check_inputs(initial, env, rtol=1e-8, atol=1e-8, max_time=3600.0) -> None:
-    """The concrete checks of what no constructor checks: tolerances, time span [s], the
-    ground and the release inside the atmosphere model, the release above the ground. Raises
-    `ValueError` naming the key, the value and the range (`debrisjax._ranges`); traced values
-    are skipped (`simulate` gives them the status "non_physical")."""
-    check_all(_Inputs(None, initial, env, rtol, atol, max_time), _edge_fields(env))
-    if is_concrete(env.ground_altitude):
-        check("initial.altitude", initial.altitude, env.release_range())
+def check_inputs(
+    initial: InitialConditions,
+    environment: Environment = Environment(),
+    *,
+    stepsize_controller: diffrax.AbstractStepSizeController = DEFAULT_CONTROLLER,
+    max_time=3600.0,
+) -> None:
+    """The concrete checks of what no constructor checks: the controller's tolerances, time
+    span [s], the ground and the release inside the atmosphere model, the release above the
+    ground. Raises `ValueError` naming the key, the value and the range (`debrisjax._ranges`),
+    or for a controller without `rtol` and `atol`; traced values are skipped (`simulate`
+    gives them the status "non_physical")."""
+    if not (hasattr(stepsize_controller, "rtol") and hasattr(stepsize_controller, "atol")):
+        raise ValueError(
+            "simulate needs an adaptive stepsize_controller with rtol and atol (e.g. "
+            f"diffrax.PIDController), got {type(stepsize_controller).__name__}"
+        )
+    inputs = _Inputs(None, initial, environment, stepsize_controller, max_time)
+    check_all(inputs, _edge_fields(environment))
+    if is_concrete(environment.ground_altitude):
+        check("initial.altitude", initial.altitude, environment.release_range())
+
+
+def _with_array_tolerances(controller):
+    """`controller` with its tolerances as float arrays: arguments of the compiled solve, not
+    constants of it (one compilation for all tolerances; traceable under `jax.vmap`)."""
+    return eqx.tree_at(
+        lambda c: (c.rtol, c.atol),
+        controller,
+        (jnp.asarray(controller.rtol, float), jnp.asarray(controller.atol, float)),
+    )
 
 
 class _Inputs(eqx.Module):
@@ -119,8 +138,7 @@ class _Inputs(eqx.Module):
     body: Body | None
     initial: InitialConditions
     env: Environment
-    rtol: Array
-    atol: Array
+    controller: diffrax.AbstractStepSizeController
     max_time: Array
 
 
@@ -128,8 +146,8 @@ def _edge_fields(env) -> tuple[Checked, ...]:
     """The checked inputs of `_Inputs` that no constructor checks, but for the release
     altitude (whose range depends on the ground's value)."""
     return (
-        Checked("simulation.rtol", "rtol"),
-        Checked("simulation.atol", "atol"),
+        Checked("simulation.rtol", "controller.rtol"),
+        Checked("simulation.atol", "controller.atol"),
         Checked("simulation.max_time", "max_time"),
         Checked("simulation.ground_altitude", "env.ground_altitude", env.ground_range()),
     )
@@ -164,24 +182,12 @@ def _output_times(saveat, max_time):
     return times
 
 
-def _phase_status(result):
-    """Status code of a diffrax solve that did not end on an event."""
-    return jnp.where(
-        result == diffrax.RESULTS.successful,
-        Status.MAX_TIME,
-        jnp.where(
-            result == diffrax.RESULTS.max_steps_reached, Status.MAX_STEPS, Status.SOLVER_FAILURE
-        ),
-    )
-
-
 @eqx.filter_jit
 def _simulate(
     body,
     initial,
     env,
-    rtol,
-    atol,
+    controller,
     max_time,
     times,
     *,
@@ -191,44 +197,27 @@ def _simulate(
     adjoint,
     root_finder,
 ):
-    inputs, invalid = _validated(_Inputs(body, initial, env, rtol, atol, max_time))
+    """The compiled fall, after the concrete checks: the traced checks (an invalid input is
+    replaced by a stand-in and gives "non_physical"), the segmented solve, the results."""
+    inputs, invalid = _validated(_Inputs(body, initial, env, controller, max_time))
     body, initial, env = inputs.body, inputs.initial, inputs.env
-    rtol, atol, max_time = inputs.rtol, inputs.atol, inputs.max_time
     physical = invalid < 0
     y0 = model.initial_state(body, initial, env)
-    t_end = jnp.where(physical, max_time, 0.0)  # a non-physical input is not integrated
-    ends = _solve_segments(
-        body,
-        initial,
-        env,
-        rtol,
-        atol,
-        t_end,
-        physical,
-        y0,
-        times,
-        model.extra_event(body, env),
+    fall = Fall(
+        body=body,
+        env=env,
         model=model,
+        extra=model.extra_event(body, env),
         solver=solver,
-        max_steps=max_steps,
-        adjoint=adjoint,
+        controller=inputs.controller,
         root_finder=root_finder,
+        adjoint=adjoint,
+        max_steps=max_steps,
+        times=times,
+        t_end=jnp.where(physical, inputs.max_time, 0.0),  # a non-physical input is not solved
     )
+    ends = solve_segments(fall, initial, y0, physical)
     return _flight(body, initial, env, model, times, y0, ends, invalid)
-
-
-class _SolveEnds(NamedTuple):
-    """What the segment scan hands to `_flight` (scalars, or PyTrees of the model's state)."""
-
-    t_apogee: Array
-    y_apogee: PyTree
-    reached_apogee: Array
-    apogee_altitude: Array
-    t_final: Array
-    y_final: PyTree
-    status: Array
-    samples: PyTree | None
-    num_steps: Array
 
 
 def _speed_limit(initial, env):
@@ -249,14 +238,14 @@ def _full_rotations(alpha_change):
     return jnp.where(fits, jnp.floor(jnp.where(fits, turns, 0.0)), -1).astype(int)
 
 
-def _flight(body, initial, env, model, times, y0, ends: _SolveEnds, invalid):
+def _flight(body, initial, env, model, times, y0, ends: SolveEnds, invalid):
     """The `Flight` from the end points of the solve and the samples at `times`; a diverged
     solve (a non-finite state, or a speed beyond `_speed_limit`) gets "solver_failure"."""
-    t_apogee, y_apogee, reached_apogee, apogee_altitude, t_final, y_final, status = ends[:7]
+    t_final, y_final = ends.t_final, ends.y_final
     observe = lambda t, y: model.observables(t, y, body, env)  # noqa: E731
     start, at_apogee, final = (
         observe(0.0, y0),
-        observe(t_apogee, y_apogee),
+        observe(ends.t_apogee, ends.y_apogee),
         observe(t_final, y_final),
     )
     gamma_change = wrap_angle(at_apogee["gamma"] - start["gamma"]) + wrap_angle(
@@ -268,7 +257,8 @@ def _flight(body, initial, env, model, times, y0, ends: _SolveEnds, invalid):
         jnp.stack([jnp.all(jnp.isfinite(leaf)) for leaf in jax.tree_util.tree_leaves(y_final)])
     )
     diverged = ~finite | ~(speed <= _speed_limit(initial, env))
-    status = jnp.where((status != Status.NON_PHYSICAL) & diverged, Status.SOLVER_FAILURE, status)
+    failed = (ends.status != Status.NON_PHYSICAL) & diverged
+    status = jnp.where(failed, Status.SOLVER_FAILURE, ends.status)
     impact = Impact(
         time=t_final,
         x=final["x"],
@@ -278,8 +268,8 @@ def _flight(body, initial, env, model, times, y0, ends: _SolveEnds, invalid):
         pitch_angle=wrap_angle(final["theta"]),
         kinetic_energy=0.5 * body.mass * speed**2,
         rotational_energy=0.5 * body.inertia * final["q"] ** 2,
-        apogee=apogee_altitude,
-        apogee_time=jnp.where(reached_apogee, t_apogee, 0.0),
+        apogee=ends.apogee_altitude,
+        apogee_time=jnp.where(ends.reached_apogee, ends.t_apogee, 0.0),
         alpha_change=alpha_change,
         full_rotations=_full_rotations(alpha_change),
         status=status.astype(int),
@@ -339,188 +329,4 @@ def _trajectory(times, samples, t_final, y_final, initial, observe):
         alpha_wrapped=wrap_angle(alpha),
         density=obs["density"],
         state=samples,
-    )
-
-
-def _highest_without_apogee(initial, env, model, body, t_final, y_final):
-    """The apogee [m] of a fall whose apogee event did not occur: the release altitude, or the
-    final altitude if higher; for a body still climbing above the atmosphere model's range
-    (where no air is left to slow it), its ballistic apogee in vacuum, inf if it escapes."""
-    z, w = model.altitude(t_final, y_final), model.vertical_speed(t_final, y_final, body, env)
-    above = (w > 0) & (z > env.atmosphere.z_max)
-    ballistic = env.gravity.ballistic_apogee(z, jnp.where(above, w, 0.0))
-    return jnp.where(above, ballistic, jnp.maximum(initial.altitude, z))
-
-
-def _solve_segments(
-    body,
-    initial,
-    env,
-    rtol,
-    atol,
-    t_end,
-    physical,
-    y0,
-    times,
-    extra,
-    *,
-    model,
-    solver,
-    max_steps,
-    adjoint,
-    root_finder,
-):
-    """One compiled `diffeqsolve` run as a `lax.scan` over `restarts + 2` segments: the ascent
-    (only if released climbing) until the apogee or the ground, the descent until the ground,
-    and the restarts of a model with an extra event `extra = (function(t, y), status,
-    restarts)` (see `AbstractModel.extra_event`; `None`: no extra event, two segments).
-    Each segment stops at the ground, at the apogee while climbing, or at a down-crossing of 0
-    of the extra function; the first `restarts` extra events continue from `model.restart`,
-    the next ends the fall with `status`. A body released descending skips the first
-    segment, so that under `jax.vmap` every body's descent runs in the same loop: otherwise
-    the descending bodies fall during the climbers' ascent and the climbers' descent runs
-    after it, nearly doubling the loop's iterations for a mixed batch (measured 1.5-1.8x)."""
-    if extra is None:
-        extra_fn, extra_status, restarts = None, Status.SOLVER_FAILURE, 0
-    else:
-        extra_fn, extra_status, restarts = extra
-    n_segments = restarts + 2
-
-    def vector_field(t, y, args):
-        return model.vector_field(t, y, body, env)
-
-    def ground_or_apogee(t, y, args, **kwargs):
-        climbing = args
-        above_ground = model.altitude(t, y) - env.ground_altitude
-        return jnp.where(
-            climbing,
-            jnp.minimum(above_ground, model.vertical_speed(t, y, body, env)),
-            above_ground,
-        )
-
-    def event(t, y, args, **kwargs):
-        """One event function (the root finders take one): the minimum of the ground/apogee
-        function and the extra function; which one ended the solve is decided afterwards."""
-        if extra_fn is None:
-            return ground_or_apogee(t, y, args)
-        return jnp.minimum(ground_or_apogee(t, y, args), extra_fn(t, y))
-
-    def solve(t0, t1, y_start, climbing):
-        subs = [diffrax.SubSaveAt(t1=True)]
-        if times is not None:
-            subs.append(diffrax.SubSaveAt(ts=jnp.clip(times, t0, t1)))
-        return diffrax.diffeqsolve(
-            diffrax.ODETerm(vector_field),
-            solver,
-            t0,
-            t1,
-            None,
-            y_start,
-            args=climbing,
-            stepsize_controller=diffrax.PIDController(rtol=rtol, atol=atol),
-            event=diffrax.Event(event, root_finder, direction=False),
-            saveat=diffrax.SaveAt(subs=subs),
-            max_steps=max_steps,
-            adjoint=adjoint,
-            throw=False,
-        )
-
-    broken_at_start = jnp.zeros((), bool) if extra_fn is None else extra_fn(0.0, y0) < -0.5
-    climbing0 = model.vertical_speed(0.0, y0, body, env) > 0
-
-    def segment(carry, index):
-        t0, y_start, ended, climbing, used, status, t_apo, y_apo, reached = carry
-        active = ~ended & (climbing | (index > 0))
-        # An idle segment still spans _IDLE_SPAN: a zero-length solve would keep its output
-        # times pending, and under vmap its masked save loop would run over every output time
-        # at every step of the other elements (measured 50-800x slower). Its result is discarded.
-        solution = solve(t0, jnp.where(active, t_end, t0 + _IDLE_SPAN), y_start, climbing)
-        t1 = jnp.where(active, solution.ts[0][-1], t0)
-        y1 = jax.tree_util.tree_map(lambda leaf: leaf[-1], solution.ys[0])
-        event = solution.result == diffrax.RESULTS.event_occurred
-        hit_extra = jnp.zeros((), bool)
-        if extra_fn is not None:
-            hit_extra = event & (extra_fn(t1, y1) < ground_or_apogee(t1, y1, climbing))
-        hit_ground_or_apogee = event & ~hit_extra
-        on_ground = model.altitude(t1, y1) - env.ground_altitude <= jnp.abs(
-            model.vertical_speed(t1, y1, body, env)
-        )
-        impact = hit_ground_or_apogee & on_ground
-        apogee = hit_ground_or_apogee & ~on_ground
-        restart = hit_extra & (used < restarts)
-        code = jnp.where(
-            impact,
-            Status.IMPACT,
-            jnp.where(
-                hit_extra,
-                jnp.where(restart, _SKIPPED, extra_status),
-                jnp.where(event, _APOGEE, _phase_status(solution.result)),
-            ),
-        )
-        code = jnp.where(active, code, _SKIPPED)
-        y1 = jax.tree_util.tree_map(lambda a, b: jnp.where(active, a, b), y1, y_start)
-        y_next = y1
-        if restarts > 0:
-            y_next = jax.lax.cond(
-                active & restart, lambda y: model.restart(t1, y, body, env), lambda y: y, y1
-            )
-        new_apogee = active & apogee
-        carry = (
-            t1,
-            y_next,
-            ended | (code >= 0),
-            climbing & ~new_apogee,
-            used + (active & restart),
-            jnp.where(active & (code >= 0), code, status),
-            jnp.where(new_apogee, t1, t_apo),
-            jax.tree_util.tree_map(lambda a, b: jnp.where(new_apogee, a, b), y1, y_apo),
-            reached | new_apogee,
-        )
-        saved = None if times is None else solution.ys[1]
-        return carry, (t0, saved, solution.stats["num_steps"])
-
-    start = (
-        jnp.zeros(()),
-        y0,
-        broken_at_start | (t_end <= 0),
-        climbing0,
-        jnp.zeros((), int),
-        jnp.where(broken_at_start, extra_status, Status.MAX_TIME),
-        jnp.zeros(()),
-        y0,
-        jnp.zeros((), bool),
-    )
-    carry, (t_starts, saved, steps) = jax.lax.scan(segment, start, jnp.arange(n_segments))
-    t_final, y_final, ended, _, _, status, t_apogee, y_apogee, reached_apogee = carry
-    # All segments used without an end: the last extra event was a restart.
-    status = jnp.where(ended, status, extra_status)
-    t_apogee = jnp.where(reached_apogee, t_apogee, 0.0)
-    apogee_altitude = jnp.where(
-        reached_apogee,
-        model.altitude(t_apogee, y_apogee),
-        _highest_without_apogee(initial, env, model, body, t_final, y_final),
-    )
-    status = jnp.where(physical, status, Status.NON_PHYSICAL)
-    left_atmosphere = env.atmosphere.out_of_range(apogee_altitude)
-    unfinished = (status == Status.MAX_TIME) | (status == Status.MAX_STEPS)
-    status = jnp.where(
-        ((status == Status.IMPACT) | unfinished) & left_atmosphere,
-        Status.OUT_OF_ATMOSPHERE,
-        status,
-    )
-    saved_samples = None
-    if times is not None:
-        index = jnp.maximum(jnp.sum(t_starts[:, None] <= times[None, :], axis=0) - 1, 0)
-        columns = jnp.arange(times.shape[0])
-        saved_samples = jax.tree_util.tree_map(lambda leaf: leaf[index, columns], saved)
-    return _SolveEnds(
-        t_apogee,
-        y_apogee,
-        reached_apogee,
-        apogee_altitude,
-        t_final,
-        y_final,
-        status,
-        saved_samples,
-        jnp.sum(steps),
     )

@@ -11,6 +11,7 @@ import debrisjax as dj
 from debrisjax._ensemble import simulate_batch
 from debrisjax.cli import main
 from debrisjax.io import ConfigError, load_scenario, load_scenarios
+from debrisjax.io._parameters import simulate_keywords
 
 BATCH = """
 [[body]]
@@ -80,8 +81,10 @@ def test_simulate_batch_api_in_input_order(batch):
     _, path, _ = batch
     scenarios = load_scenarios(path)
     order = [2, 0, 1]  # interleaved aero model types come back in input order
-    kwargs = scenarios[0].simulate_kwargs()
-    flights = simulate_batch([scenarios[i].body for i in order], scenarios[0].initial, **kwargs)
+    first = scenarios[0]
+    kwargs = simulate_keywords(first, saveat=first.output_step, solver=first.solver)
+    bodies = [scenarios[i].body for i in order]
+    flights = simulate_batch(bodies, first.initial, environment=first.environment(), **kwargs)
     for i, flight in zip(order, flights, strict=True):
         _assert_flights_equal(flight, scenarios[i].simulate())
 

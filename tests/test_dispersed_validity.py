@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 
 import debrisjax as dj
 from debrisjax.io import build_case, load_scenario, simulate_case
+from debrisjax.io._parameters import stepsize_controller
 from debrisjax.montecarlo import failure_causes
 
 SCENARIO = load_scenario(pathlib.Path(dj.__file__).parent / "examples" / "footprint.toml")
@@ -34,7 +35,8 @@ def _concrete_error(row) -> str:
     """The message of the concrete checks for these inputs, '' when they accept them."""
     try:
         case = build_case(SCENARIO, {n: float(v) for n, v in zip(NAMES, row, strict=True)})
-        dj.check_inputs(case.initial, case.environment, SCENARIO.rtol, SCENARIO.atol)
+        controller = stepsize_controller(SCENARIO)
+        dj.check_inputs(case.initial, case.environment, stepsize_controller=controller)
     except ValueError as exc:
         return str(exc)
     return ""

@@ -1,6 +1,7 @@
 """FreefallModel (MODEL.md section 3) against the small-angle closed form (section 5), against
 the planar model while g t << V, and its environment checks."""
 
+import diffrax
 import jax.numpy as jnp
 import numpy as np
 import pytest
@@ -16,7 +17,7 @@ QA = RHO * AREA * LENGTH / (2 * INERTIA)
 CD0, CL_ALPHA = 0.5, 1.5
 V0, GAMMA0, ALPHA0, OMEGA0 = 150.0, 0.1, 0.02, 0.05
 TIMES = jnp.linspace(0.0, 14.0, 141)
-TIGHT = dict(rtol=1e-12, atol=1e-12)
+TIGHT = dict(stepsize_controller=diffrax.PIDController(rtol=1e-12, atol=1e-12))
 
 
 def arr(x):
@@ -86,7 +87,7 @@ def test_matches_small_angle_closed_form(cm_alpha, expected):
     flight = dj.simulate(
         linear_body(cm_alpha),
         INITIAL,
-        atmosphere=ATMOSPHERE,
+        dj.Environment(atmosphere=ATMOSPHERE),
         model=dj.FreefallModel(),
         saveat=TIMES,
         max_time=40.0,
@@ -118,7 +119,7 @@ def test_agrees_with_planar_while_gt_small_and_reports_true_airspeed():
         arr(MASS), arr(LENGTH), arr(RADIUS), dj.FullCircleAero(0.5, 2.0, 10.0, -1.0, -20.0)
     )
     initial = dj.InitialConditions(arr(0.0), arr(2000.0), arr(300.0), arr(0.1), arr(0.2), arr(0.0))
-    kwargs = dict(atmosphere=ATMOSPHERE, saveat=SHORT, max_time=40.0, **TIGHT)
+    kwargs = dict(environment=dj.Environment(ATMOSPHERE), saveat=SHORT, max_time=40.0, **TIGHT)
     free = dj.simulate(body, initial, model=dj.FreefallModel(), **kwargs)
     planar = dj.simulate(body, initial, model=dj.PlanarModel(), **kwargs)
     f, p = free.trajectory, planar.trajectory
@@ -162,7 +163,12 @@ def test_agrees_with_planar_while_gt_small_and_reports_true_airspeed():
 def test_refuses_wind_shear_and_inverse_square_gravity():
     body = linear_body(-0.8)
     with pytest.raises(ValueError, match="uniform gravity"):
-        dj.simulate(body, INITIAL, model=dj.FreefallModel(), gravity=dj.InverseSquareGravity())
+        dj.simulate(
+            body,
+            INITIAL,
+            dj.Environment(gravity=dj.InverseSquareGravity()),
+            model=dj.FreefallModel(),
+        )
     shear = dj.ProfileWind(jnp.array([0.0, 5000.0]), jnp.array([0.0, 10.0]))
     with pytest.raises(ValueError, match="no wind"):
-        dj.simulate(body, INITIAL, model=dj.FreefallModel(), wind=shear)
+        dj.simulate(body, INITIAL, dj.Environment(wind=shear), model=dj.FreefallModel())

@@ -1,5 +1,6 @@
 """The planar model against analytic solutions and conservation laws."""
 
+import diffrax
 import jax.numpy as jnp
 import numpy as np
 import pytest
@@ -17,7 +18,13 @@ def brick(aero=None, **kwargs):
 
 def test_vacuum_parabola_and_constant_pitch_rate():
     initial = dj.InitialConditions(50.0, 2000.0, 120.0, 0.6, 0.3, 0.7)
-    flight = dj.simulate(brick(), initial, atmosphere=VACUUM, saveat=0.5, rtol=1e-10, atol=1e-10)
+    flight = dj.simulate(
+        brick(),
+        initial,
+        dj.Environment(atmosphere=VACUUM),
+        saveat=0.5,
+        stepsize_controller=diffrax.PIDController(rtol=1e-10, atol=1e-10),
+    )
     c = flight.trajectory.columns()
     u0, w0 = 120.0 * np.cos(0.6), 120.0 * np.sin(0.6)
     t = c["t"]
@@ -45,7 +52,11 @@ def test_vertical_drop_with_constant_drag_follows_tanh():
     v_t = np.sqrt(2 * mass * G0 / (rho * area * cd))
     initial = dj.InitialConditions(0.0, 3000.0, 0.0, -np.pi / 2, 0.0, 0.0)
     flight = dj.simulate(
-        body, initial, atmosphere=dj.ConstantDensity(rho), saveat=0.25, rtol=1e-12, atol=1e-12
+        body,
+        initial,
+        dj.Environment(atmosphere=dj.ConstantDensity(rho)),
+        saveat=0.25,
+        stepsize_controller=diffrax.PIDController(rtol=1e-12, atol=1e-12),
     )
     c = flight.trajectory.columns()
     expected = v_t * np.tanh(G0 * c["t"] / v_t)
@@ -60,11 +71,9 @@ def test_inverse_square_gravity_conserves_energy_in_vacuum():
     flight = dj.simulate(
         brick(),
         initial,
-        atmosphere=VACUUM,
-        gravity=gravity,
+        dj.Environment(atmosphere=VACUUM, gravity=gravity),
         saveat=10.0,
-        rtol=1e-11,
-        atol=1e-11,
+        stepsize_controller=diffrax.PIDController(rtol=1e-11, atol=1e-11),
     )
     c = flight.trajectory.columns()
     radius = 6356766.0
@@ -76,9 +85,11 @@ def test_constant_wind_is_a_galilean_shift():
     """In a uniform wind W the air-relative motion is the still-air motion, drifted by W t."""
     body = brick()
     initial = dj.InitialConditions(0.0, 5000.0, 150.0, 0.2, 0.4, 0.3)
-    kwargs = dict(atmosphere=dj.USSA76(), saveat=1.0, rtol=1e-10, atol=1e-10)
-    still = dj.simulate(body, initial, **kwargs)
-    windy = dj.simulate(body, initial, wind=dj.ConstantWind(-25.0), **kwargs)
+    kwargs = dict(saveat=1.0, stepsize_controller=diffrax.PIDController(rtol=1e-10, atol=1e-10))
+    still = dj.simulate(body, initial, dj.Environment(dj.USSA76()), **kwargs)
+    windy = dj.simulate(
+        body, initial, dj.Environment(dj.USSA76(), dj.ConstantWind(-25.0)), **kwargs
+    )
     a, b = still.trajectory.columns(), windy.trajectory.columns()
     np.testing.assert_allclose(b["x"], a["x"] - 25.0 * a["t"], atol=1e-6)
     for key in ("z", "airspeed", "alpha", "gamma", "theta"):
@@ -89,7 +100,7 @@ def test_constant_wind_is_a_galilean_shift():
 def test_rotation_counting_in_vacuum():
     """In vacuum theta = theta0 + q0 t and gamma changes by the parabola's turning angle."""
     initial = dj.InitialConditions(0.0, 1000.0, 50.0, 0.5, 0.0, 3.0)
-    impact = dj.simulate(brick(), initial, atmosphere=VACUUM).impact
+    impact = dj.simulate(brick(), initial, dj.Environment(atmosphere=VACUUM)).impact
     w_final = 50.0 * np.sin(0.5) - G0 * float(impact.time)
     gamma_final = np.arctan2(w_final, 50.0 * np.cos(0.5))
     alpha_change = 3.0 * float(impact.time) - (gamma_final - 0.5)
@@ -100,8 +111,6 @@ def test_rotation_counting_in_vacuum():
 
 def test_wind_axis_form_agrees():
     """The Cartesian state equals the wind-axis system (V, gamma, theta, q) of MODEL.md 2."""
-    import diffrax
-
     body = brick()
     atmosphere = dj.USSA76()
     rho_of = atmosphere.density
@@ -137,7 +146,11 @@ def test_wind_axis_form_agrees():
         max_steps=100_000,
     ).ys
     c = dj.simulate(
-        body, initial, atmosphere=atmosphere, saveat=times, rtol=1e-12, atol=1e-12
+        body,
+        initial,
+        dj.Environment(atmosphere=atmosphere),
+        saveat=times,
+        stepsize_controller=diffrax.PIDController(rtol=1e-12, atol=1e-12),
     ).trajectory.columns()
     n = len(times)
     for key, column in zip(("x", "z", "airspeed", "gamma", "theta", "q"), reference, strict=True):

@@ -5,6 +5,7 @@ import os
 import subprocess
 import sys
 
+import diffrax
 import numpy as np
 import pytest
 from PIL import Image
@@ -64,7 +65,13 @@ def dense():
         altitude=10_000.0, speed=300.0, flight_path_angle=-0.5, angle_of_attack=0.5, pitch_rate=1.0
     )
     times = np.arange(3000) * 1e-3
-    flight = dj.simulate(SCENARIO.body, initial, saveat=times, max_time=3.0, rtol=1e-12, atol=1e-12)
+    flight = dj.simulate(
+        SCENARIO.body,
+        initial,
+        saveat=times,
+        max_time=3.0,
+        stepsize_controller=diffrax.PIDController(rtol=1e-12, atol=1e-12),
+    )
     env = SCENARIO.environment()
     return flight.trajectory, trajectory_derivatives(
         SCENARIO.dynamics(), SCENARIO.body, env, flight.trajectory

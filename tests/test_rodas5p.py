@@ -95,8 +95,18 @@ def stiff_fragment(cd0=0.8):
 
 def test_agrees_with_kvaerno5_on_a_stiff_fragment():
     body = stiff_fragment()
-    reference = dj.simulate(body, STIFF_INITIAL, solver="kvaerno5", rtol=1e-8, atol=1e-8).impact
-    rodas = dj.simulate(body, STIFF_INITIAL, solver="rodas5p", rtol=1e-8, atol=1e-8).impact
+    reference = dj.simulate(
+        body,
+        STIFF_INITIAL,
+        solver="kvaerno5",
+        stepsize_controller=diffrax.PIDController(rtol=1e-8, atol=1e-8),
+    ).impact
+    rodas = dj.simulate(
+        body,
+        STIFF_INITIAL,
+        solver="rodas5p",
+        stepsize_controller=diffrax.PIDController(rtol=1e-8, atol=1e-8),
+    ).impact
     assert dj.Status(int(rodas.status)) is dj.Status.IMPACT
     assert float(rodas.x) == pytest.approx(float(reference.x), rel=1e-6)
     assert float(rodas.time) == pytest.approx(float(reference.time), rel=1e-6)
@@ -106,7 +116,11 @@ def test_agrees_with_kvaerno5_on_a_stiff_fragment():
 def impact_range(cd0, adjoint=diffrax.RecursiveCheckpointAdjoint()):
     body = stiff_fragment(cd0)
     return dj.simulate(
-        body, STIFF_INITIAL, solver="rodas5p", rtol=1e-10, atol=1e-10, adjoint=adjoint
+        body,
+        STIFF_INITIAL,
+        solver="rodas5p",
+        stepsize_controller=diffrax.PIDController(rtol=1e-10, atol=1e-10),
+        adjoint=adjoint,
     ).impact.x
 
 
@@ -132,7 +146,11 @@ def test_reverse_mode_under_vmap_with_a_finished_element():
         initial = dj.InitialConditions(0.0, 1000.0, 50.0, gamma, 1.0, 5.0)
         body = stiff_fragment(cd0)
         return dj.simulate(
-            body, initial, solver="rodas5p", rtol=1e-8, atol=1e-8, adjoint=adjoint
+            body,
+            initial,
+            solver="rodas5p",
+            stepsize_controller=diffrax.PIDController(rtol=1e-8, atol=1e-8),
+            adjoint=adjoint,
         ).impact.x
 
     cd0s, gammas = jnp.asarray([0.8, 0.8]), jnp.asarray([0.3, -0.3])

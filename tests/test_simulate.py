@@ -16,7 +16,12 @@ def make_body(CD0=0.5, CM_alpha=-1.0, mass=100.0):
 
 
 def impact_x(CD0, CM_alpha, adjoint=diffrax.RecursiveCheckpointAdjoint()):
-    flight = dj.simulate(make_body(CD0, CM_alpha), INITIAL, rtol=1e-12, atol=1e-12, adjoint=adjoint)
+    flight = dj.simulate(
+        make_body(CD0, CM_alpha),
+        INITIAL,
+        stepsize_controller=diffrax.PIDController(rtol=1e-12, atol=1e-12),
+        adjoint=adjoint,
+    )
     return flight.impact.x
 
 
@@ -24,24 +29,41 @@ def test_impact_altitude_located_and_independent_of_output_step():
     body = make_body()
     impacts = []
     for step in (0.05, 0.7, 3.0):
-        flight = dj.simulate(body, INITIAL, saveat=step, rtol=1e-9, atol=1e-9)
+        flight = dj.simulate(
+            body,
+            INITIAL,
+            saveat=step,
+            stepsize_controller=diffrax.PIDController(rtol=1e-9, atol=1e-9),
+        )
         z_final = flight.trajectory.columns()["z"][-1]
         assert abs(z_final) < 1e-6
         impacts.append((float(flight.impact.time), float(flight.impact.x)))
-    bare = dj.simulate(body, INITIAL, rtol=1e-9, atol=1e-9).impact
+    bare = dj.simulate(
+        body, INITIAL, stepsize_controller=diffrax.PIDController(rtol=1e-9, atol=1e-9)
+    ).impact
     impacts.append((float(bare.time), float(bare.x)))
     np.testing.assert_allclose(impacts, [impacts[0]] * len(impacts), rtol=1e-13)
 
 
 def test_ground_elevation():
-    flight = dj.simulate(make_body(), INITIAL, ground_altitude=1500.0, saveat=1.0)
+    flight = dj.simulate(make_body(), INITIAL, dj.Environment(ground_altitude=1500.0), saveat=1.0)
     assert abs(flight.trajectory.columns()["z"][-1] - 1500.0) < 1e-6
 
 
 @pytest.mark.parametrize("solver", ["dopri8", "kvaerno5"])
 def test_solvers_agree_to_tolerance_order(solver):
-    reference = dj.simulate(make_body(), INITIAL, solver="tsit5", rtol=1e-10, atol=1e-10).impact
-    other = dj.simulate(make_body(), INITIAL, solver=solver, rtol=1e-8, atol=1e-8).impact
+    reference = dj.simulate(
+        make_body(),
+        INITIAL,
+        solver="tsit5",
+        stepsize_controller=diffrax.PIDController(rtol=1e-10, atol=1e-10),
+    ).impact
+    other = dj.simulate(
+        make_body(),
+        INITIAL,
+        solver=solver,
+        stepsize_controller=diffrax.PIDController(rtol=1e-8, atol=1e-8),
+    ).impact
     assert dj.Status(int(other.status)) is dj.Status.IMPACT
     assert float(other.x) == pytest.approx(float(reference.x), rel=1e-6)
     assert float(other.time) == pytest.approx(float(reference.time), rel=1e-6)
@@ -94,11 +116,13 @@ def test_edge_errors_name_the_field():
     with pytest.raises(ValueError, match="initial.altitude"):
         dj.simulate(make_body(), dj.InitialConditions(altitude=2e6))
     with pytest.raises(ValueError, match="initial.altitude"):
-        dj.simulate(make_body(), INITIAL, ground_altitude=7000.0)
+        dj.simulate(make_body(), INITIAL, dj.Environment(ground_altitude=7000.0))
     with pytest.raises(ValueError, match="simulation.solver"):
         dj.simulate(make_body(), INITIAL, solver="euler-ish")
     with pytest.raises(ValueError, match="simulation.rtol"):
-        dj.simulate(make_body(), INITIAL, rtol=-1.0)
+        dj.simulate(
+            make_body(), INITIAL, stepsize_controller=diffrax.PIDController(rtol=-1.0, atol=1e-8)
+        )
 
 
 def test_mixed_batch_climbing_and_descending():

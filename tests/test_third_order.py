@@ -18,7 +18,7 @@ V0, ALPHA0, OMEGA0 = 200.0, 0.2, -3.0
 INITIAL = dj.InitialConditions(0.0, 3000.0, V0, 0.3, ALPHA0, OMEGA0)
 # Dense before the first branch point (t = 0.0218 s), then every 0.05 s.
 TIMES = jnp.concatenate([jnp.linspace(0.0, 0.021, 22), jnp.linspace(0.05, 30.0, 600)])
-TIGHT = dict(rtol=1e-12, atol=1e-12, max_time=60.0)
+TIGHT = dict(stepsize_controller=diffrax.PIDController(rtol=1e-12, atol=1e-12), max_time=60.0)
 K = RHO * BODY.reference_area / (2 * BODY.mass)
 QA = RHO * BODY.reference_area * BODY.length / (2 * BODY.inertia)
 
@@ -71,7 +71,12 @@ def branch_times(initial, t_max=30.0):
 @pytest.fixture(scope="module")
 def freefall():
     return dj.simulate(
-        BODY, INITIAL, atmosphere=ATMOSPHERE, model=dj.FreefallModel(), saveat=TIMES, **TIGHT
+        BODY,
+        INITIAL,
+        dj.Environment(atmosphere=ATMOSPHERE),
+        model=dj.FreefallModel(),
+        saveat=TIMES,
+        **TIGHT,
     )
 
 
@@ -81,7 +86,12 @@ def relative_error(numerical, exact):
 
 def test_physical_branch_follows_freefall(freefall):
     flight = dj.simulate(
-        BODY, INITIAL, atmosphere=ATMOSPHERE, model=dj.ThirdOrderModel(), saveat=TIMES, **TIGHT
+        BODY,
+        INITIAL,
+        dj.Environment(atmosphere=ATMOSPHERE),
+        model=dj.ThirdOrderModel(),
+        saveat=TIMES,
+        **TIGHT,
     )
     assert dj.Status(int(flight.impact.status)) is dj.Status.IMPACT
     assert dj.matching_label(BODY, INITIAL, ENV) == "minus"
@@ -112,7 +122,11 @@ def test_physical_branch_follows_freefall(freefall):
 @pytest.mark.parametrize("branch", ["minus", "plus"])
 def test_fixed_labels_end_at_branch_point(branch):
     flight = dj.simulate(
-        BODY, INITIAL, atmosphere=ATMOSPHERE, model=dj.ThirdOrderModel(branch), **TIGHT
+        BODY,
+        INITIAL,
+        dj.Environment(atmosphere=ATMOSPHERE),
+        model=dj.ThirdOrderModel(branch),
+        **TIGHT,
     )
     assert dj.Status(int(flight.impact.status)) is dj.Status.BRANCH_POINT
     impact = flight.impact
@@ -142,9 +156,8 @@ def test_environment_checks():
         dj.simulate(
             BODY,
             INITIAL,
-            atmosphere=ATMOSPHERE,
+            dj.Environment(atmosphere=ATMOSPHERE, gravity=dj.InverseSquareGravity()),
             model=dj.ThirdOrderModel(),
-            gravity=dj.InverseSquareGravity(),
         )
     with pytest.raises(ValueError, match="branch"):
         dj.ThirdOrderModel("both")

@@ -6,6 +6,7 @@ import operator
 import pathlib
 import re
 
+import diffrax
 import equinox as eqx
 import jax
 import jax.numpy as jnp
@@ -83,12 +84,8 @@ def _solve(inputs):
     return dj.simulate(
         inputs.body,
         inputs.initial,
-        atmosphere=inputs.env.atmosphere,
-        wind=inputs.env.wind,
-        gravity=inputs.env.gravity,
-        ground_altitude=inputs.env.ground_altitude,
-        rtol=inputs.rtol,
-        atol=inputs.atol,
+        inputs.env,
+        stepsize_controller=diffrax.PIDController(rtol=inputs.rtol, atol=inputs.atol),
         max_time=inputs.max_time,
     ).impact
 
@@ -168,7 +165,9 @@ def test_vmapped_gradient_survives_bad_lanes():
 
     def impact_x(cd0, mass):
         aero = dj.FullCircleAero(cd0, 2.0, 5.0, -0.2, CMq=-5.0)
-        impact = dj.simulate(dj.Body(mass, 1.5, 0.2, aero), _RELEASE, atmosphere=env.atmosphere)
+        impact = dj.simulate(
+            dj.Body(mass, 1.5, 0.2, aero), _RELEASE, dj.Environment(atmosphere=env.atmosphere)
+        )
         return impact.impact.x, impact.impact.status
 
     masses = jnp.array([50.0, 1e-300, jnp.nan, 80.0])
@@ -210,6 +209,12 @@ class _Runaway(AbstractModel):
     def vertical_speed(self, t, state, body, env):
         return self.planar.vertical_speed(t, state, body, env)
 
+    def check_environment(self, env):
+        self.planar.check_environment(env)
+
+    def extra_event(self, body, env):
+        return self.planar.extra_event(body, env)
+
 
 def test_diverged_solve_is_a_solver_failure():
     body, _ = CASES["full_circle"]
@@ -221,8 +226,17 @@ def test_diverged_solve_is_a_solver_failure():
 def test_tolerances_are_bounded():
     body, _ = CASES["full_circle"]
     for key, value in [("rtol", 1.0), ("atol", 1.0), ("rtol", 0.0), ("atol", -1e-9)]:
+        controller = diffrax.PIDController(**{"rtol": 1e-8, "atol": 1e-8, key: value})
         with pytest.raises(ValueError, match=f"simulation.{key} = "):
-            dj.simulate(body, _RELEASE, **{key: value})
+            dj.simulate(body, _RELEASE, stepsize_controller=controller)
+
+
+def test_a_controller_without_tolerances_is_refused():
+    body, _ = CASES["full_circle"]
+    with pytest.raises(ValueError, match="stepsize_controller with rtol and atol"):
+        dj.simulate(body, _RELEASE, stepsize_controller=diffrax.ConstantStepSize())
+    with pytest.raises(ValueError, match="ConstantStepSize"):
+        dj.check_inputs(_RELEASE, stepsize_controller=diffrax.ConstantStepSize())
 
 
 @pytest.mark.parametrize(
@@ -238,7 +252,9 @@ def test_leaving_the_atmosphere_is_out_of_atmosphere_with_the_true_apogee(gravit
     the apogee is the ballistic one (energy conservation in vacuum), not the release."""
     body, _ = CASES["full_circle"]
     up = dj.InitialConditions(altitude=990e3, speed=speed, flight_path_angle=math.pi / 2)
-    impact = dj.simulate(body, up, gravity=gravity, max_time=60.0, solver="dopri8").impact
+    impact = dj.simulate(
+        body, up, dj.Environment(gravity=gravity), max_time=60.0, solver="dopri8"
+    ).impact
     assert int(impact.status) == dj.Status.OUT_OF_ATMOSPHERE
     if apogee is None:  # 1/(R + z_a) = 1/(R + z0) - v0^2 / (2 g0 R^2)
         radius, g0 = gravity.radius, gravity.g0

@@ -1,6 +1,7 @@
 """Models of motion of one body."""
 
 from ._abstract import AbstractModel as AbstractModel
+from ._extra_event import ExtraEvent as ExtraEvent
 from ._freefall import FreefallModel as FreefallModel
 from ._freefall import FreefallState as FreefallState
 from ._planar import PlanarModel as PlanarModel

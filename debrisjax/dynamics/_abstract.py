@@ -8,6 +8,7 @@ from jaxtyping import Array, Float, PyTree
 from .._body import Body
 from .._environment import Environment
 from .._initial import InitialConditions
+from ._extra_event import ExtraEvent
 
 
 class AbstractModel(eqx.Module):
@@ -40,16 +41,11 @@ class AbstractModel(eqx.Module):
     def vertical_speed(self, t, state: PyTree, body: Body, env: Environment) -> Float[Array, ""]:
         """dZ/dt [m/s] (the apogee event is its down-crossing of 0)."""
 
+    @abc.abstractmethod
     def check_environment(self, env: Environment) -> None:
-        """Raise `ValueError` for an environment the model cannot handle (default: any)."""
+        """Raise `ValueError` for an environment the model cannot handle."""
 
-    def extra_event(self, body: Body, env: Environment):
-        """`None` (default), or `(function(t, state), status, restarts)`: the solve also stops
-        at each down-crossing of 0 of that function (normalised to O(1)); the first `restarts`
-        of them continue from `restart(...)`, the next ends the fall with `status`. A value
-        below -1/2 at t = 0 ends the fall at once with `status`."""
-        return None
-
-    def restart(self, t, state: PyTree, body: Body, env: Environment) -> PyTree:
-        """The state to continue from after an extra event (default: unchanged)."""
-        return state
+    @abc.abstractmethod
+    def extra_event(self, body: Body, env: Environment) -> ExtraEvent | None:
+        """The model's own event besides the ground and the apogee (`ExtraEvent`), or `None`
+        without one."""

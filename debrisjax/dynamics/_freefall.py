@@ -1,39 +1,30 @@
-"""The free-fall-coordinate model (MODEL.md section 3): the paper's approximation."""
+"""The free-fall-coordinate model (docs/model.md section 3): the paper's approximation."""
 
 import equinox as eqx
 import jax.numpy as jnp
-import numpy as np
 from jaxtyping import Array
 
 from .._body import Body, aerodynamic_constants
 from .._environment import Environment
-from .._gravity import ConstantGravity
 from .._initial import InitialConditions
-from .._validation import is_concrete
-from .._wind import ConstantWind, ProfileWind
 from ._abstract import AbstractModel
 from ._safe import safe_norm
 
 
 def check_uniform_gravity_constant_wind(model_name: str, env: Environment) -> None:
-    """Raise `ValueError` unless gravity is uniform (`ConstantGravity`) and the wind constant
-    (`ConstantWind`, or a `ProfileWind` whose concrete speeds are all equal)."""
-    if not isinstance(env.gravity, ConstantGravity):
+    """Raise `ValueError` unless gravity is uniform (`AbstractGravity.is_uniform`, e.g.
+    `ConstantGravity`) and the wind constant (`AbstractWind.is_constant`: `ConstantWind`, or a
+    `ProfileWind` whose concrete speeds are all equal)."""
+    if not env.gravity.is_uniform():
         raise ValueError(
             f"{model_name} requires uniform gravity (ConstantGravity), got "
             f"{type(env.gravity).__name__}: use the planar model for non-uniform gravity"
         )
-    wind = env.wind
-    if isinstance(wind, ConstantWind):
-        return
-    if isinstance(wind, ProfileWind) and is_concrete(wind.speeds):
-        speeds = np.asarray(wind.speeds, float)
-        if np.all(speeds == speeds[0]):
-            return
-    raise ValueError(
-        f"{model_name} requires no wind (or a constant wind), got {type(wind).__name__} "
-        "varying with altitude: use the planar model for wind shear"
-    )
+    if not env.wind.is_constant():
+        raise ValueError(
+            f"{model_name} requires no wind (or a constant wind), got {type(env.wind).__name__} "
+            "varying with altitude: use the planar model for wind shear"
+        )
 
 
 def uniform_gravity(env: Environment):
@@ -86,7 +77,8 @@ class FreefallState(eqx.Module):
 
 class FreefallModel(AbstractModel):
     """Free-fall coordinates: the free-fall parabola plus an aerodynamic perturbation, with the
-    aerodynamics evaluated on the perturbation speed V and path angle gamma (MODEL.md 3):
+    aerodynamics evaluated on the perturbation speed V and path angle gamma (docs/model.md
+    section 3):
 
         dV/dt = -k V^2 C_D(alpha),  dgamma/dt = k V C_L(alpha),  alpha = theta - gamma,
         d theta/dt = q,  dq/dt = qa (V^2 C_M(alpha) + C_Mq l q V / 2),
@@ -105,6 +97,10 @@ class FreefallModel(AbstractModel):
 
     def check_environment(self, env: Environment) -> None:
         check_uniform_gravity_constant_wind("FreefallModel", env)
+
+    def extra_event(self, body: Body, env: Environment) -> None:
+        """No extra event: the fall ends at the ground."""
+        return None
 
     def initial_state(self, body: Body, initial: InitialConditions, env: Environment):
         gamma = jnp.asarray(initial.flight_path_angle, float)

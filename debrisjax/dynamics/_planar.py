@@ -1,4 +1,4 @@
-"""The exact planar rigid-body model (MODEL.md section 2): inertial velocity state."""
+"""The exact planar rigid-body model (docs/model.md section 2): inertial velocity state."""
 
 import equinox as eqx
 import jax.numpy as jnp
@@ -55,6 +55,13 @@ class PlanarModel(AbstractModel):
     """m du/dt = -D cos(gamma) - L sin(gamma), m dw/dt = -D sin(gamma) + L cos(gamma) - m g,
     I dq/dt = M, written with the air-relative velocity components so that nothing divides
     by the airspeed V: D cos(gamma) = 1/2 rho S C_D V (u - W), etc. See docs/model.md."""
+
+    def check_environment(self, env: Environment) -> None:
+        """Every environment is accepted (any atmosphere, wind profile and gravity)."""
+
+    def extra_event(self, body: Body, env: Environment) -> None:
+        """No extra event: the fall ends at the ground."""
+        return None
 
     def initial_state(self, body: Body, initial: InitialConditions, env: Environment):
         speed, gamma = initial.speed, initial.flight_path_angle

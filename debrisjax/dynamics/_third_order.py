@@ -1,4 +1,4 @@
-"""The third-order form of the free-fall-coordinate model (MODEL.md section 3)."""
+"""The third-order form of the free-fall-coordinate model (docs/model.md section 3b)."""
 
 import equinox as eqx
 import jax
@@ -9,8 +9,8 @@ from .._body import Body, aerodynamic_constants
 from .._environment import Environment
 from .._initial import InitialConditions
 from .._status import Status
-from ..atmosphere import ConstantDensity
 from ._abstract import AbstractModel
+from ._extra_event import ExtraEvent
 from ._freefall import (
     check_uniform_gravity_constant_wind,
     freefall_observables,
@@ -89,15 +89,22 @@ class ThirdOrderState(eqx.Module):
     sign: Array
 
 
+def flip_label(t, state: ThirdOrderState) -> ThirdOrderState:
+    """The state continued from a branch point of the physical branch: the root label
+    flipped."""
+    return eqx.tree_at(lambda s: s.sign, state, -state.sign)
+
+
 def _label_sign(branch):
     return {"plus": 1.0, "minus": -1.0}[branch]
 
 
 class ThirdOrderModel(AbstractModel):
-    """Third-order ODE for alpha of the free-fall-coordinate model (MODEL.md section 3), for
-    CONSTANT DENSITY only (`ConstantDensity`; USSA76 and `Exponential` are refused with
-    `ValueError`: their d rho/dZ makes alpha'' depend on gamma and z, and USSA76's jumps at
-    the layer bases, which is not implemented). Uniform gravity and no (or constant) wind.
+    """Third-order ODE for alpha of the free-fall-coordinate model (docs/model.md section 3b),
+    for CONSTANT DENSITY only (an atmosphere whose `is_uniform()` holds: `ConstantDensity`, or
+    a `ScaledAtmosphere` of it; USSA76 and `Exponential` are refused with `ValueError`: their
+    d rho/dZ makes alpha'' depend on gamma and z, and USSA76's jumps at the layer bases, which
+    is not implemented). Uniform gravity and no (or constant) wind.
 
     alpha'' = P V^2 - Q V with V eliminated by the root of label s (`speed_root`);
     alpha''' = d/dt [P V^2 - Q V] along (A)-(C) with V' = -k V^2 C_D (JAX forward-mode autodiff,
@@ -126,7 +133,7 @@ class ThirdOrderModel(AbstractModel):
 
     def check_environment(self, env: Environment) -> None:
         check_uniform_gravity_constant_wind("ThirdOrderModel", env)
-        if not isinstance(env.atmosphere, ConstantDensity):
+        if not env.atmosphere.is_uniform():
             raise ValueError(
                 "ThirdOrderModel is implemented for ConstantDensity only, got "
                 f"{type(env.atmosphere).__name__} (USSA76's d rho/dZ jumps at layer bases; "
@@ -199,17 +206,14 @@ class ThirdOrderModel(AbstractModel):
         # that the function is continuous there.
         return jnp.where(ok, jnp.where(ratio > 0, _safe_sqrt(ratio), ratio), -1.0)
 
-    def extra_event(self, body: Body, env: Environment):
-        """The branch-point event: (function of (t, state), status, restart), see
-        `AbstractModel.extra_event`."""
-        fn = lambda t, y: self.branch_function(t, y, body, env)  # noqa: E731
+    def extra_event(self, body: Body, env: Environment) -> ExtraEvent:
+        """The branch-point event (`branch_function`): on the physical branch each of the
+        first `max_branch_points` flips the root label (`flip_label`), the next ends the fall
+        with "max_restarts"; on a fixed label the first ends it with "branch_point"."""
+        function = lambda t, y: self.branch_function(t, y, body, env)  # noqa: E731
         if self.branch == "physical":
-            return fn, Status.MAX_RESTARTS, self.max_branch_points
-        return fn, Status.BRANCH_POINT, 0
-
-    def restart(self, t, state: ThirdOrderState, body: Body, env: Environment):
-        """At a branch point of the physical branch: flip the root label."""
-        return eqx.tree_at(lambda s: s.sign, state, -state.sign)
+            return ExtraEvent(function, Status.MAX_RESTARTS, self.max_branch_points, flip_label)
+        return ExtraEvent(function, Status.BRANCH_POINT, 0, flip_label)
 
     def observables(self, t, state: ThirdOrderState, body: Body, env: Environment):
         v, k, c_l, _ = self._speed(state, body, env)

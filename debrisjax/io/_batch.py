@@ -80,16 +80,18 @@ def _sized_batch(scenarios: list[Scenario], held: int) -> list:
     the longest of their falls (`held`: flights the caller keeps, for the memory check)."""
     from .. import simulate
     from .._ensemble import simulate_batch
+    from ._parameters import simulate_keywords
     from ._schema import core_errors
     from ._sized import output_times
 
     bodies, initials = [s.body for s in scenarios], [s.initial for s in scenarios]
-    kwargs = scenarios[0].simulate_kwargs()
+    environment = scenarios[0].environment()
 
     def solve(saveat) -> list:
+        kwargs = simulate_keywords(scenarios[0], saveat=saveat, solver=scenarios[0].solver)
         if len(scenarios) == 1:  # unbatched: e.g. solver = "auto" decides on concrete values
-            return [simulate(bodies[0], initials[0], **{**kwargs, "saveat": saveat})]
-        return simulate_batch(bodies, initials, **{**kwargs, "saveat": saveat})
+            return [simulate(bodies[0], initials[0], environment, **kwargs)]
+        return simulate_batch(bodies, initials, environment=environment, **kwargs)
 
     with core_errors("simulation"):
         impacts = solve(None)

@@ -46,7 +46,6 @@ from .. import (
     Environment,
     Flight,
     InitialConditions,
-    simulate,
 )
 from .._ranges import check
 from ..distributions import Dispersion
@@ -133,26 +132,13 @@ class Scenario:
         """Atmosphere, wind, gravity and ground altitude as one `debrisjax.Environment`."""
         return Environment(self.atmosphere, self.wind, self.gravity, self.ground_altitude)
 
-    def simulate_kwargs(self) -> dict:
-        """Every keyword of `debrisjax.simulate` but body and initial state."""
-        return dict(
-            atmosphere=self.atmosphere,
-            wind=self.wind,
-            gravity=self.gravity,
-            ground_altitude=self.ground_altitude,
-            model=self.dynamics(),
-            solver=self.solver,
-            rtol=self.rtol,
-            atol=self.atol,
-            max_time=self.max_time,
-            saveat=self.output_step,
-            max_steps=self.max_steps,
-        )
-
     def simulate(self) -> Flight:
         """Run `debrisjax.simulate`, sampling the trajectory every `output_step` [s]."""
+        from ._parameters import Case, simulate_case
+
+        case = Case(self.body, self.initial, self.environment())
         with core_errors("simulation"):
-            return simulate(self.body, self.initial, **self.simulate_kwargs())
+            return simulate_case(self, case, saveat=self.output_step, solver=self.solver)
 
 
 def build_model(name: str, branch: str | None = None):

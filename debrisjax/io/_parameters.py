@@ -12,6 +12,7 @@ given themselves.
 import math
 from collections.abc import Mapping
 
+import diffrax
 import equinox as eqx
 import jax.numpy as jnp
 
@@ -134,25 +135,29 @@ def fixed_solver(scenario) -> str:
     return choose_solver(scenario.dynamics(), nominal.body, nominal.initial, nominal.environment)
 
 
-def simulate_case(scenario, case: Case, *, saveat=None, solver=None, **overrides) -> Flight:
-    """`debrisjax.simulate` of `case` with the scenario's model, solver and tolerances.
+def stepsize_controller(scenario) -> diffrax.PIDController:
+    """The step-size controller of [simulation] rtol and atol."""
+    return diffrax.PIDController(rtol=scenario.rtol, atol=scenario.atol)
 
-    `saveat` defaults to `None` (impact summary only); `solver` to `fixed_solver(scenario)`;
-    `overrides` replace other keywords of `simulate` (e.g. `adjoint`). Traceable and vmappable
-    over `case`."""
-    env = case.environment
-    kwargs = dict(
-        atmosphere=env.atmosphere,
-        wind=env.wind,
-        gravity=env.gravity,
-        ground_altitude=env.ground_altitude,
+
+def simulate_keywords(scenario, *, saveat=None, solver=None) -> dict:
+    """The keywords of `debrisjax.simulate` that [simulation] sets: model, solver (default
+    `fixed_solver(scenario)`), step-size controller, max_time, `saveat` and max_steps."""
+    return dict(
         model=scenario.dynamics(),
         solver=fixed_solver(scenario) if solver is None else solver,
-        rtol=scenario.rtol,
-        atol=scenario.atol,
+        stepsize_controller=stepsize_controller(scenario),
         max_time=scenario.max_time,
         saveat=saveat,
         max_steps=scenario.max_steps,
     )
-    kwargs.update(overrides)
-    return simulate(case.body, case.initial, **kwargs)
+
+
+def simulate_case(scenario, case: Case, *, saveat=None, solver=None, **overrides) -> Flight:
+    """`debrisjax.simulate` of `case` with the scenario's settings (`simulate_keywords`).
+
+    `saveat` defaults to `None` (impact summary only); `solver` to `fixed_solver(scenario)`;
+    `overrides` replace other keywords of `simulate` (e.g. `adjoint`). Traceable and vmappable
+    over `case`."""
+    kwargs = {**simulate_keywords(scenario, saveat=saveat, solver=solver), **overrides}
+    return simulate(case.body, case.initial, case.environment, **kwargs)

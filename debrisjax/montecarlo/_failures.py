@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import check_inputs
 from .._status import Status
-from ..io._parameters import build_case
+from ..io._parameters import build_case, stepsize_controller
 
 _CAUSES = {
     Status.MAX_TIME: "no ground impact within simulation.max_time = {max_time:g} s",
@@ -44,7 +44,8 @@ def _cause(scenario, status: Status, values: dict, i: int) -> str:
     if status == Status.NON_PHYSICAL:
         try:  # the concrete twins of the traced checks: the message names the key and range
             case = build_case(scenario, {name: float(column[i]) for name, column in values.items()})
-            check_inputs(case.initial, case.environment, scenario.rtol, scenario.atol)
+            controller = stepsize_controller(scenario)
+            check_inputs(case.initial, case.environment, stepsize_controller=controller)
         except ValueError as exc:
             return str(exc)
     return _CAUSES[status].format(max_time=scenario.max_time, max_steps=scenario.max_steps)
