@@ -79,7 +79,12 @@ def case(params, rate, n_params):
 def metrics(params, rate, adjoint, n_params):
     """(range, time, speed) of one fall; `params` holds the first `n_params` of NAMES."""
     body, initial = case(params, rate, n_params)
-    impact = dj.simulate(body, initial, rtol=RTOL, atol=ATOL, adjoint=adjoint).impact
+    impact = dj.simulate(
+        body,
+        initial,
+        stepsize_controller=diffrax.PIDController(rtol=RTOL, atol=ATOL),
+        adjoint=adjoint,
+    ).impact
     return jnp.stack([impact.x, impact.time, impact.speed])
 
 
@@ -195,7 +200,9 @@ def scipy_fd_seconds(rate, n_params, step=1e-6):
 def steps_of(params, rate):
     """Solver steps of one fall (all segments)."""
     body, initial = case(params, rate, len(NAMES))
-    return dj.simulate(body, initial, rtol=RTOL, atol=ATOL).impact.num_steps
+    return dj.simulate(
+        body, initial, stepsize_controller=diffrax.PIDController(rtol=RTOL, atol=ATOL)
+    ).impact.num_steps
 
 
 def main():

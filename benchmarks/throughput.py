@@ -21,9 +21,9 @@ over N; then the case's best solver in these layouts:
   devices, blocks dealt round-robin and dispatched asynchronously;
 - `sorted`: fragments ordered by `debrisjax.montecarlo.expected_flight_time` first, so a
   vmapped block does not wait on one slow member (the time includes the sort);
-- `PI 0.3/0.4` (experiment): the step-size controller of `debrisjax.simulate` swapped, inside
-  this benchmark only, for `diffrax.PIDController(pcoeff=0.3, icoeff=0.4)` (simulate has no
-  argument for it);
+- `PI 0.3/0.4` (experiment): `debrisjax.simulate` with
+  `stepsize_controller=diffrax.PIDController(rtol, atol, pcoeff=0.3, icoeff=0.4)` instead of
+  the default integral controller;
 - `ChunkSolver L`: `debrisjax.montecarlo.ChunkSolver`, the Monte Carlo path's solve (its
   warm-up runs one block on every device, so each device's compilation is left out);
 - `rtol R atol A`: the sorted device blocks at other tolerances, for the speed at equal
@@ -65,7 +65,6 @@ if __name__ == "__main__" and "xla_force_host_platform_device_count" not in os.e
     ).strip()
 
 import argparse  # noqa: E402
-import functools  # noqa: E402
 import time  # noqa: E402
 
 import diffrax  # noqa: E402
@@ -76,7 +75,6 @@ from _scipy_model import impact as scipy_impact  # noqa: E402
 from reference import compiled as reference  # noqa: E402
 
 import debrisjax as dj  # noqa: E402, I001  (enables float64 before jax is used)
-import debrisjax._simulate as _simulate_module  # noqa: E402
 from debrisjax.io import scenario_from_dict  # noqa: E402
 from debrisjax.montecarlo import ChunkSolver, expected_flight_time  # noqa: E402
 
@@ -178,23 +176,19 @@ def scenario_of(case, solver, rtol=RTOL, atol=ATOL):
     )
 
 
-def fall(case, solver, rtol=RTOL, atol=ATOL):
-    """One fall (gamma, alpha, rate) -> (impact x [m], status, solver steps); vmap it."""
+def fall(case, solver, controller):
+    """One fall (gamma, alpha, rate) -> (impact x [m], status, solver steps) under the
+    step-size `controller`; vmap it."""
     body = body_of(case)
 
     def one(gamma, alpha, rate):
         initial = dj.InitialConditions(0.0, case["altitude"], case["speed"], gamma, alpha, rate)
         impact = dj.simulate(
-            body, initial, solver=solver, rtol=rtol, atol=atol, max_steps=MAX_STEPS
+            body, initial, solver=solver, stepsize_controller=controller, max_steps=MAX_STEPS
         ).impact
         return impact.x, impact.status, impact.num_steps
 
     return one
-
-
-def debrisjax_solver(case, solver, rtol, atol):
-    """A jitted function (gamma, alpha, rate) batch -> (impact x, status, solver steps)."""
-    return jax.jit(jax.vmap(fall(case, solver, rtol, atol)))
 
 
 class _Clock:
@@ -218,32 +212,11 @@ def _numpy(outputs, n):
     return tuple(np.asarray(o).reshape(-1)[:n] for o in outputs)
 
 
-class _Controller:
-    """Stand-in for the `diffrax` module inside `debrisjax._simulate` whose PIDController
-    takes extra keywords (pcoeff, icoeff): the controller experiment, benchmark only."""
-
-    def __init__(self, **coefficients):
-        self.coefficients = coefficients
-
-    def __getattr__(self, name):
-        if name == "PIDController":
-            return functools.partial(diffrax.PIDController, **self.coefficients)
-        return getattr(diffrax, name)
-
-
-def compile_layout(one, layout, n, lanes, devices, controller=None):
+def compile_layout(one, layout, n, lanes, devices):
     """(compile seconds, run(gamma, alpha, rate) -> (x, status, steps) NumPy arrays of length
     n) for one of the layouts of the module docstring."""
-    if controller is not None:
-        jax.clear_caches()  # also drops equinox's trace of `_simulate` with the default one
-        _simulate_module.diffrax = _Controller(**controller)
-    try:
-        with _Clock() as clock:
-            run = _build_layout(one, layout, n, lanes, devices)
-    finally:
-        if controller is not None:
-            _simulate_module.diffrax = diffrax
-            jax.clear_caches()
+    with _Clock() as clock:
+        run = _build_layout(one, layout, n, lanes, devices)
     return clock.wall, run
 
 
@@ -301,10 +274,11 @@ def measure_layout(
 ):
     """Compile and time one layout; returns (compile s, run s, cpu s, x, status, steps)."""
     n = len(gamma)
-    one = fall(case, solver, kw.get("rtol", RTOL), kw.get("atol", ATOL))
-    compile_s, run = compile_layout(
-        one, layout, n, lanes, devices or jax.devices()[:1], kw.get("controller")
+    controller = diffrax.PIDController(
+        rtol=kw.get("rtol", RTOL), atol=kw.get("atol", ATOL), **kw.get("coefficients", {})
     )
+    one = fall(case, solver, controller)
+    compile_s, run = compile_layout(one, layout, n, lanes, devices or jax.devices()[:1])
     scenario = scenario_of(case, solver) if sort else None
     if sort:  # the sort key's own first-call compilation counts as compile time
         with _Clock() as clock:
@@ -558,7 +532,7 @@ def _layouts(case_name, quick, devices):
             (
                 "vmap, PI 0.3/0.4 (experiment)",
                 "vmap",
-                dict(controller=dict(pcoeff=0.3, icoeff=0.4)),
+                dict(coefficients=dict(pcoeff=0.3, icoeff=0.4)),
             ),
             *_tolerance_rows(((5e-6, 5e-9), (1e-5, 1e-8)), lanes=256, devices=d),
         ]
