@@ -1,4 +1,5 @@
-"""`debrisjax analytic CONFIG`: the small-angle closed form of a scenario (MODEL.md section 5).
+"""`debrisjax analytic CONFIG`: the small-angle closed form of a scenario (docs/model.md
+section 3c).
 
 Prints the regime, beta, mu, disc, the roots, T, W, the initial oscillation period and the
 large-time limits of the free-fall-coordinate model's small-angle solution. The closed form needs
@@ -50,19 +51,37 @@ def _density(scenario, release_density: bool) -> tuple[float, str | None]:
 
 def run(args) -> int:
     """Load the scenario, print the closed form's constants; returns the exit code."""
-    from debrisjax import FullCircleAero, LinearAero
-    from debrisjax.analytic import (
-        SmallAngleParameters,
-        classify,
-        limits,
-        local_period,
-        oscillation_frequency,
-        regime_label,
-        roots,
-    )
+    from debrisjax.analytic import SmallAngleParameters
     from debrisjax.io import ConfigError, load_scenario
 
     scenario = load_scenario(args.config)
+    aero = _small_angle_aero(scenario)
+    rho, note = _density(scenario, args.release_density)
+    if not rho > 0.0:
+        raise ConfigError(
+            f"atmosphere.density = {rho!r} kg/m^3: the closed form needs rho > 0",
+            key="atmosphere.density",
+        )
+    params = SmallAngleParameters.from_body(
+        scenario.body, scenario.initial, rho, ignore_damping=True
+    )
+    print(
+        f"{scenario.name}: small-angle closed form (docs/model.md section 3c), "
+        f"rho = {rho:.6g} kg/m^3"
+    )
+    for line in _notes(scenario, aero, note):
+        print(f"  {line}")
+    for key, value in _rows(params):
+        print(f"  {key:<13} {value}")
+    return 0
+
+
+def _small_angle_aero(scenario):
+    """The scenario's aero model, refused (`ConfigError`) unless the closed form applies:
+    a linear or full-circle law with CD0 > 0, released at V0 > 0."""
+    from debrisjax import FullCircleAero, LinearAero
+    from debrisjax.io import ConfigError
+
     aero = scenario.body.aero
     if not isinstance(aero, LinearAero | FullCircleAero):
         model = scenario.resolved["body"]["aero"]["model"]
@@ -81,13 +100,12 @@ def run(args) -> int:
             f"initial.speed = {float(scenario.initial.speed)!r} m/s: the closed form needs V0 > 0",
             key="initial.speed",
         )
-    rho, note = _density(scenario, args.release_density)
-    if not rho > 0.0:
-        raise ConfigError(
-            f"atmosphere.density = {rho!r} kg/m^3: the closed form needs rho > 0",
-            key="atmosphere.density",
-        )
-    notes = [note] if note else []
+    return aero
+
+
+def _notes(scenario, aero, density_note: str | None) -> list[str]:
+    """What the closed form leaves out of the scenario: the density's note, C_Mq, wind."""
+    notes = [density_note] if density_note else []
     if float(aero.CMq) != 0.0:
         notes.append(
             f"note: body.aero.CMq = {float(aero.CMq):g} ignored (the closed form has C_Mq = 0)"
@@ -95,25 +113,31 @@ def run(args) -> int:
     wind = scenario.resolved.get("wind", {})
     if "profile" in wind or wind.get("speed", 0.0) != 0.0:
         notes.append("note: wind ignored (the free-fall-coordinate model has still air)")
-    params = SmallAngleParameters.from_body(
-        scenario.body, scenario.initial, rho, ignore_damping=True
+    return notes
+
+
+def _rows(params) -> list[tuple[str, str]]:
+    """(name, text) of each printed constant of the closed form."""
+    from debrisjax.analytic import (
+        classify,
+        limits,
+        local_period,
+        oscillation_frequency,
+        regime_label,
+        roots,
     )
-    code = int(classify(params))
+
     nu = roots(params)
     disc = float(params.disc)
     W = float(oscillation_frequency(params))
-    lim = limits(params)
     if disc < 0:
         roots_text = f"{float(nu.plus):.6g} +/- {W:.6g} i (complex)"
     elif disc == 0:
         roots_text = f"{float(nu.plus):.6g} (double)"
     else:
         roots_text = f"nu+ = {float(nu.plus):.6g}, nu- = {float(nu.minus):.6g} (real)"
-    print(f"{scenario.name}: small-angle closed form (MODEL.md section 5), rho = {rho:.6g} kg/m^3")
-    for line in notes:
-        print(f"  {line}")
     rows = [
-        ("regime", regime_label(code)),
+        ("regime", regime_label(int(classify(params)))),
         ("beta", f"{float(params.beta):.6g}   (CL_alpha/CD0)"),
         ("mu", f"{float(params.mu):.6g}   (qa CM_alpha/(k^2 CD0^2))"),
         ("disc", f"{disc:.6g}   ((1 + beta)^2 + 4 mu)"),
@@ -124,6 +148,7 @@ def run(args) -> int:
     if disc < 0:
         rows.append(("period (t=0)", f"{float(local_period(params, 0.0)):.6g} s   (2 pi T/W)"))
     rows.append(("alpha'(0)", f"{float(params.alpha_dot0):.6g} rad/s   (free-fall model)"))
+    lim = limits(params)
     if bool(lim.converges):
         rows.append(("t -> inf", f"alpha -> 0, gamma -> {float(lim.gamma_inf):.9g} rad, V -> 0"))
     else:
@@ -133,6 +158,4 @@ def run(args) -> int:
                 f"alpha ~ tau^{float(nu.plus):.6g}: no decay, gamma has no finite limit, V -> 0",
             )
         )
-    for key, value in rows:
-        print(f"  {key:<13} {value}")
-    return 0
+    return rows
