@@ -34,8 +34,9 @@ def simulate_batch(
     Bodies whose aero models differ in type or table size cannot share a vmap: elements are
     grouped by tree structure and leaf shapes, each group is one `jax.vmap(simulate)` (one
     compile per group), and the flights come back in input order. `initials` may also be one
-    `InitialConditions` shared by all bodies. `simulate_kwargs` (environment, solver,
-    tolerances, `saveat`, ...) are shared by all elements; see `debrisjax.simulate`.
+    `InitialConditions` shared by all bodies. `simulate_kwargs` (`environment`, `solver`,
+    `stepsize_controller`, `saveat`, ...) are shared by all elements; see
+    `debrisjax.simulate`.
 
     **Returns:** a list of unbatched `Flight`s, one per body. Each element keeps its own
     status: one failing body does not affect the others.
