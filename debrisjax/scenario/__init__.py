@@ -15,6 +15,8 @@ from ._parameters import check_parameter_keys as check_parameter_keys
 from ._parameters import fixed_solver as fixed_solver
 from ._parameters import parameters as parameters
 from ._parameters import simulate_case as simulate_case
+from ._parameters import simulate_keywords as simulate_keywords
+from ._parameters import stepsize_controller as stepsize_controller
 from ._scenario import BRANCHES as BRANCHES
 from ._scenario import MODELS as MODELS
 from ._scenario import Scenario as Scenario
