@@ -342,22 +342,3 @@ def _cached_call(function, args, kwargs, cache_folder):
             return _decode(spec["out"], exported.call(*dynamic))
     except Exception as exc:
         return _fallback(function, args, kwargs, exc)
-
-
-@contextlib.contextmanager
-def cached_solves(folder=None):
-    """Within the block, every `debrisjax.simulate` runs its compiled core (`_simulate`, the
-    part after the concrete-value checks) through `call`."""
-    from . import _simulate as module
-
-    original = module._simulate
-
-    @functools.wraps(original)
-    def cached(*args, **kwargs):
-        return call(original, *args, cache_folder=folder, **kwargs)
-
-    module._simulate = cached
-    try:
-        yield
-    finally:
-        module._simulate = original

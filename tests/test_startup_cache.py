@@ -154,7 +154,7 @@ def test_simulate_outputs_are_identical_with_and_without_the_cache(tmp_path):
     }
     exported = _files(cache / "debrisjax-export")
     if SERIALISES:
-        assert [name.split("-")[0] for name in exported] == ["_simulate", "trajectory_derivatives"]
+        assert [name.split("-")[0] for name in exported] == ["simulate", "trajectory_derivatives"]
         assert "export cache" not in runs["warm"].stderr, runs["warm"].stderr
     names = sorted(p.name for p in (tmp_path / "off").iterdir())
     assert {"summary.json", "trajectory.csv", "trajectory.png"} <= set(names)

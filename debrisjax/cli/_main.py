@@ -212,10 +212,7 @@ def _simulate(args) -> int:
         if scenarios[0].batch_index is not None:
             return _simulate_batch(scenarios, args, figures)
         scenario = scenarios[0]
-        from debrisjax._export_cache import cached_solves
-
-        with cached_solves():  # the traced solve from disk on warm starts (jax.export)
-            flight = scenario.simulate()
+        flight = _cached_simulation(scenario)
         summary = summary_dict(flight, scenario)
         paths = [
             write_summary_json(args.out / "summary.json", flight, scenario),
@@ -247,6 +244,18 @@ def _simulate(args) -> int:
         print(f"simulation failed: status {summary['status']} (no ground impact)", file=sys.stderr)
         return 1
     return 0
+
+
+def _cached_simulation(scenario):
+    """`scenario.simulate()`, its traced program from disk on warm starts (jax.export): the
+    whole `debrisjax.simulate` is traced, its config already checked ("auto" solver choice
+    made from the nominal case first, `fixed_solver`)."""
+    from debrisjax import simulate
+    from debrisjax._export_cache import call
+    from debrisjax.scenario import simulate_keywords
+
+    keywords = simulate_keywords(scenario, saveat=scenario.output_step)
+    return call(simulate, scenario.body, scenario.initial, scenario.environment(), **keywords)
 
 
 def _plot_columns(scenario, flight) -> dict:
