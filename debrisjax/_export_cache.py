@@ -275,8 +275,8 @@ def _export(function, args, kwargs, dynamic):
 @contextlib.contextmanager
 def _lapack_initialisation(needed: bool):
     """`Exported.call` on CPU initialises jaxlib's LAPACK kernels, which imports SciPy's BLAS
-    and LAPACK wrappers (0.17-0.25 s measured, a tenth of a warm `debrisjax simulate`), whether
-    or not the program calls LAPACK. For a program that does not (recorded at export time),
+    and LAPACK wrappers (about a tenth of a warm `debrisjax simulate`, benchmarks/startup.py),
+    whether or not the program calls LAPACK. For a program that does not (recorded at export time),
     the initialisation is skipped while it is called; JAX's own computations initialise LAPACK
     when they need it."""
     from jax._src.export import _export as jax_export

@@ -1,5 +1,5 @@
-"""The small-angle closed forms (debrisjax.analytic, MODEL.md section 5): the Euler-Cauchy ODE,
-an independent Dopri8 integration of (A)-(C), the regime and period, gradients and the CLI."""
+"""The small-angle closed forms (debrisjax.analytic, docs/model.md section 3c): the Euler-Cauchy
+ODE, an independent Dopri8 integration of (A)-(C), the regime and period, gradients and the CLI."""
 
 import diffrax
 import jax

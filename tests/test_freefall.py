@@ -1,4 +1,4 @@
-"""FreefallModel (MODEL.md section 3) against the small-angle closed form (section 5), against
+"""FreefallModel (docs/model.md section 3) against the small-angle closed form (section 3c), against
 the planar model while g t << V, and its environment checks."""
 
 import diffrax
@@ -36,7 +36,7 @@ ATMOSPHERE = dj.ConstantDensity(arr(RHO))
 
 
 def closed_form(cm_alpha, t):
-    """V, alpha, gamma of MODEL.md section 5, written out independently of the package."""
+    """V, alpha, gamma of docs/model.md section 3c, written out independently of the package."""
     T = 1.0 / (K * CD0 * V0)
     tau = 1.0 + t / T
     beta = CL_ALPHA / CD0

@@ -110,7 +110,7 @@ def test_rotation_counting_in_vacuum():
 
 
 def test_wind_axis_form_agrees():
-    """The Cartesian state equals the wind-axis system (V, gamma, theta, q) of MODEL.md 2."""
+    """The Cartesian state equals the wind-axis system (V, gamma, theta, q) of docs/model.md 2."""
     body = brick()
     atmosphere = dj.USSA76()
     rho_of = atmosphere.density

@@ -1,4 +1,4 @@
-"""ThirdOrderModel (MODEL.md section 3, third-order form) against FreefallModel."""
+"""ThirdOrderModel (docs/model.md section 3b) against FreefallModel."""
 
 import diffrax
 import jax
@@ -24,7 +24,7 @@ QA = RHO * BODY.reference_area * BODY.length / (2 * BODY.inertia)
 
 
 def p_q(alpha, alpha_dot):
-    """P and Q of MODEL.md section 3, with C_L' of the full-circle law written out."""
+    """P and Q of docs/model.md section 3b, with C_L' of the full-circle law written out."""
     c_l, c_d, c_m = BODY.aero.coefficients(alpha)
     dc_l = CL_ALPHA * jnp.cos(2 * alpha)
     half_l = BODY.length / 2

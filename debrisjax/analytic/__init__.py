@@ -1,4 +1,4 @@
-"""Small-angle closed forms of the free-fall-coordinate model (MODEL.md section 5): the test
+"""Small-angle closed forms of the free-fall-coordinate model (docs/model.md section 3c): the test
 oracle of the freefall dynamics and a quick regime estimate.
 
 Constant density, C_L = CL_alpha alpha, C_D = CD0, C_M = CM_alpha alpha, C_Mq = 0:

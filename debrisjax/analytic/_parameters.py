@@ -1,4 +1,4 @@
-"""The constants of the small-angle closed forms (MODEL.md section 5)."""
+"""The constants of the small-angle closed forms (docs/model.md section 3c)."""
 
 import equinox as eqx
 import jax.numpy as jnp
@@ -16,7 +16,7 @@ def _as_float(x) -> Array:
 
 
 class SmallAngleParameters(eqx.Module):
-    """Inputs of the small-angle solution of the free-fall-coordinate model (MODEL.md sec. 5):
+    """Inputs of the small-angle solution of the free-fall-coordinate model (docs/model.md 3c):
     constant density, C_L = CL_alpha alpha, C_D = CD0, C_M = CM_alpha alpha, C_Mq = 0.
 
     Fields (SI): `k` = rho S/(2 m) [1/m], `qa` = rho S l/(2 I) [1/m^2], `CD0` > 0,

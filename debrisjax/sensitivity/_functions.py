@@ -29,9 +29,8 @@ FORWARD_COST = (0.7, 0.67)
 """(a, b): a forward-mode Jacobian of n parameters costs about a + b n forward solves."""
 REVERSE_COST = (6.2, 1.6)
 """(c, d): a reverse-mode Jacobian of m metrics costs about c + d m forward solves. Both
-measured on 1 000 vmapped fragments of the default example on a 2-core CPU
-(benchmarks/sensitivity_cost.py, 2026-12-12; docs/sensitivity.md has a later run and its
-scatter); `mode="auto"` picks the cheaper."""
+fitted to benchmarks/sensitivity_cost.py (its runs: docs/sensitivity.md); `mode="auto"` picks
+the cheaper."""
 
 
 def choose_mode(mode: str, n_parameters: int, n_metrics: int) -> str:
