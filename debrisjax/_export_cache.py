@@ -32,7 +32,6 @@ import dataclasses
 import functools
 import hashlib
 import importlib
-import importlib.metadata
 import importlib.util
 import inspect
 import json
@@ -43,6 +42,8 @@ import tempfile
 
 import jax
 import numpy as np
+
+from ._versions import installed_versions
 
 ENABLE_ENV = "DEBRISJAX_EXPORT_CACHE"
 """Environment variable: "0" turns the export cache off; "debug" reports every fallback."""
@@ -103,16 +104,10 @@ def _environment() -> str:
     for path in sorted(root.rglob("*.py")):
         digest.update(str(path.relative_to(root)).encode())
         digest.update(path.read_bytes())
-    versions = {}
-    for name in _VERSIONED:
-        try:
-            versions[name] = importlib.metadata.version(name)
-        except importlib.metadata.PackageNotFoundError:
-            versions[name] = "none"
     return json.dumps(
         {
             "source": digest.hexdigest(),
-            "versions": versions,
+            "versions": installed_versions(_VERSIONED),
             "backend": jax.default_backend(),
             "x64": bool(jax.config.jax_enable_x64),
         },

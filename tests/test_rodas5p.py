@@ -94,19 +94,10 @@ def stiff_fragment(cd0=0.8):
 
 
 def test_agrees_with_kvaerno5_on_a_stiff_fragment():
-    body = stiff_fragment()
-    reference = dj.simulate(
-        body,
-        STIFF_INITIAL,
-        solver="kvaerno5",
-        stepsize_controller=diffrax.PIDController(rtol=1e-8, atol=1e-8),
-    ).impact
-    rodas = dj.simulate(
-        body,
-        STIFF_INITIAL,
-        solver="rodas5p",
-        stepsize_controller=diffrax.PIDController(rtol=1e-8, atol=1e-8),
-    ).impact
+    body, controller = stiff_fragment(), diffrax.PIDController(rtol=1e-8, atol=1e-8)
+    reference = dj.simulate(body, STIFF_INITIAL, solver="kvaerno5", stepsize_controller=controller)
+    rodas = dj.simulate(body, STIFF_INITIAL, solver="rodas5p", stepsize_controller=controller)
+    reference, rodas = reference.impact, rodas.impact
     assert dj.Status(int(rodas.status)) is dj.Status.IMPACT
     assert float(rodas.x) == pytest.approx(float(reference.x), rel=1e-6)
     assert float(rodas.time) == pytest.approx(float(reference.time), rel=1e-6)

@@ -43,18 +43,11 @@ def test_agrees_with_kvaerno5_on_a_stiff_fragment():
     aero = dj.FullCircleAero(0.8, 1.0, 1.5, -0.3, -200.0)
     body = dj.Body(0.5, 0.3, 0.05, aero, inertia=0.0041)
     initial = dj.InitialConditions(0.0, 1000.0, 50.0, 0.3, 1.0, 5.0)
-    reference = dj.simulate(
-        body,
-        initial,
-        solver="kvaerno5",
-        stepsize_controller=diffrax.PIDController(rtol=1e-10, atol=1e-10),
-    ).impact
-    rosenbrock = dj.simulate(
-        body,
-        initial,
-        solver="ros23",
-        stepsize_controller=diffrax.PIDController(rtol=1e-7, atol=1e-9),
-    ).impact
+    tight, loose = (
+        diffrax.PIDController(rtol=r, atol=a) for r, a in ((1e-10, 1e-10), (1e-7, 1e-9))
+    )
+    reference = dj.simulate(body, initial, solver="kvaerno5", stepsize_controller=tight).impact
+    rosenbrock = dj.simulate(body, initial, solver="ros23", stepsize_controller=loose).impact
     assert dj.Status(int(rosenbrock.status)) is dj.Status.IMPACT
     assert float(rosenbrock.x) == pytest.approx(float(reference.x), rel=1e-4)
     assert float(rosenbrock.time) == pytest.approx(float(reference.time), rel=1e-4)

@@ -2,8 +2,9 @@
 equal results (the config, its derived keys, seed, sizes and the versions of the packages)."""
 
 import hashlib
-import importlib.metadata
 import json
+
+from .._versions import installed_versions
 
 _PACKAGES = ("debrisjax", "jax", "jaxlib", "diffrax", "equinox", "numpy", "pyarrow")
 
@@ -18,17 +19,6 @@ def config_hash(resolved: dict) -> str:
     return hashlib.sha256(canonical_json(resolved)).hexdigest()
 
 
-def versions() -> dict[str, str]:
-    """Installed versions of the packages that produce or store the results."""
-    out = {}
-    for name in _PACKAGES:
-        try:
-            out[name] = importlib.metadata.version(name)
-        except importlib.metadata.PackageNotFoundError:
-            out[name] = "unknown"
-    return out
-
-
 def run_identity(scenario, seed: int, samples: int, chunk: int, lanes: int) -> dict:
     """What a resumed run must share with the stored one for equal results (the lanes of a
     compiled block too: XLA code for another width may round differently)."""
@@ -40,5 +30,5 @@ def run_identity(scenario, seed: int, samples: int, chunk: int, lanes: int) -> d
         "samples": int(samples),
         "chunk": int(chunk),
         "lanes": int(lanes),
-        "versions": versions(),
+        "versions": installed_versions(_PACKAGES),
     }
