@@ -111,6 +111,7 @@ def test_reverse_mode_differentiates_the_sampled_max_alpha(planar):
     np.testing.assert_allclose(reverse.jacobian, forward.jacobian, rtol=1e-9, atol=1e-12)
 
 
+@pytest.mark.slow  # 63 s (forward and reverse Jacobians of the freefall model): CI step 2
 def test_freefall_jacobian_and_forward_reverse_agree(freefall):
     forward = ds.jacobian(freefall, metrics=IMPACT_METRICS, mode="forward")
     reverse = ds.jacobian(freefall, metrics=IMPACT_METRICS, mode="reverse")

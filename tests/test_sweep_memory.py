@@ -90,6 +90,7 @@ def test_all_trajectories_equal_single_runs(long_max_time, tmp_path):
             np.testing.assert_allclose(table[:, column], single[name], rtol=1e-12, atol=1e-9)
 
 
+@pytest.mark.slow  # 49 s (batches of falls of different lengths): CI step 2
 def test_batch_trajectories_sized_by_the_fall():
     """Samples up to the batch's longest fall (rounded up to a power of 2), not to max_time."""
     scenarios = load_scenarios(EXAMPLES / "batch.toml")

@@ -158,6 +158,7 @@ def test_infinite_drag_is_non_physical_not_max_steps():
     assert INPUT_KEYS[int(impact.invalid_input)] == "body.aero.CD0"
 
 
+@pytest.mark.slow  # 52 s (reverse mode under vmap, three configurations): CI step 2
 def test_vmapped_gradient_survives_bad_lanes():
     """A lane with mass 1e-300 or NaN is non_physical; the other lanes' gradients, and the
     gradient of a shared parameter over the masked batch, are those of the good lanes alone."""
