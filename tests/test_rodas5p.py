@@ -104,15 +104,19 @@ def test_agrees_with_kvaerno5_on_a_stiff_fragment():
     assert int(rodas.num_steps) < int(reference.num_steps)  # fifth order: fewer, larger steps
 
 
-def impact_range(cd0, adjoint=diffrax.RecursiveCheckpointAdjoint()):
+def rodas_range(cd0, initial, tolerance, adjoint=diffrax.RecursiveCheckpointAdjoint()):
+    """Impact range [m] of the stiff fragment with CD0 = `cd0` released at `initial`, by
+    Rodas5P at rtol = atol = `tolerance`."""
+    controller = diffrax.PIDController(rtol=tolerance, atol=tolerance)
     body = stiff_fragment(cd0)
-    return dj.simulate(
-        body,
-        STIFF_INITIAL,
-        solver="rodas5p",
-        stepsize_controller=diffrax.PIDController(rtol=1e-10, atol=1e-10),
-        adjoint=adjoint,
-    ).impact.x
+    flight = dj.simulate(
+        body, initial, solver="rodas5p", stepsize_controller=controller, adjoint=adjoint
+    )
+    return flight.impact.x
+
+
+def impact_range(cd0, adjoint=diffrax.RecursiveCheckpointAdjoint()):
+    return rodas_range(cd0, STIFF_INITIAL, 1e-10, adjoint)
 
 
 def test_forward_mode_under_vmap_against_central_differences():
@@ -135,14 +139,7 @@ def test_reverse_mode_under_vmap_with_a_finished_element():
 
     def range_of(cd0, gamma, adjoint=diffrax.RecursiveCheckpointAdjoint()):
         initial = dj.InitialConditions(0.0, 1000.0, 50.0, gamma, 1.0, 5.0)
-        body = stiff_fragment(cd0)
-        return dj.simulate(
-            body,
-            initial,
-            solver="rodas5p",
-            stepsize_controller=diffrax.PIDController(rtol=1e-8, atol=1e-8),
-            adjoint=adjoint,
-        ).impact.x
+        return rodas_range(cd0, initial, 1e-8, adjoint)
 
     cd0s, gammas = jnp.asarray([0.8, 0.8]), jnp.asarray([0.3, -0.3])
     reverse = jax.vmap(jax.grad(range_of))
