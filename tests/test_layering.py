@@ -16,9 +16,9 @@ LAYERS = (
     (CORE, "aero", "atmosphere", "distributions", "dynamics", "solvers", "analytic"),
     ("presets", "scenario"),
     ("footprint", "montecarlo"),
-    ("safety", "sensitivity"),
+    ("calibration", "safety", "sensitivity"),
     ("plotting",),
-    ("io",),
+    ("io", "video"),
     ("cli",),
 )
 """Bottom to top. A package may import any package of a lower layer; the physics core (first
