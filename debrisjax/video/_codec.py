@@ -11,14 +11,17 @@ CODEC = "libx264"
 """The encoder of `write_video` (H.264)."""
 PIXEL_FORMAT = "yuv420p"
 """The pixel format of the encoded frames (the one every player reads)."""
+PRESET = "veryfast"
+"""libx264's speed preset: at a given `crf` the quality is nearly that of "medium", the file
+a few percent larger, the encoding 2.6 times faster (720x960 frames with noise)."""
 DEFAULT_CRF = 18
 """Default constant rate factor of libx264 (0 lossless ... 51 worst; 18 is visually lossless)."""
 
 
 def write_video(path, frames: Iterable[np.ndarray], fps: float, crf: int = DEFAULT_CRF) -> int:
     """Encode `frames` ((height, width) uint8 grey, all of one size) as H.264 (`CODEC`,
-    `PIXEL_FORMAT`, constant rate factor `crf`, one frame every 1 / `fps` s) into an MP4 file
-    at `path`. Returns the number of frames written."""
+    `PIXEL_FORMAT`, constant rate factor `crf`, `PRESET`, one frame every 1 / `fps` s) into
+    an MP4 file at `path`. Returns the number of frames written."""
     if not 0 <= crf <= 51:
         raise ValueError(f"crf = {crf!r}: must be an integer in [0, 51]")
     rate = fractions.Fraction(fps).limit_denominator(1001)
@@ -28,7 +31,9 @@ def write_video(path, frames: Iterable[np.ndarray], fps: float, crf: int = DEFAU
         for frame in frames:
             if stream is None:
                 check_frame_size(frame.shape)
-                stream = container.add_stream(CODEC, rate=rate, options={"crf": str(crf)})
+                stream = container.add_stream(
+                    CODEC, rate=rate, options={"crf": str(crf), "preset": PRESET}
+                )
                 stream.height, stream.width = frame.shape
                 stream.pix_fmt = PIXEL_FORMAT
             picture = av.VideoFrame.from_ndarray(frame, format="gray").reformat(format=PIXEL_FORMAT)

@@ -92,7 +92,7 @@ def render_frames(
         raise ValueError(f"blur = {blur!r}: must be a sigma >= 0 [px]")
     x, z, theta = (np.asarray(a, float) for a in (x, z, theta))
     shape = camera.size[::-1]
-    scene = background(camera, ground, seed)
+    scene = background(camera, ground, seed).astype(np.float32)
     rng = np.random.default_rng([seed, 1])
     body = outline(length, radius)
     for xi, zi, ti in zip(x, z, theta, strict=True):
@@ -105,5 +105,5 @@ def render_frames(
         if blur > 0.0:
             frame = cv2.GaussianBlur(frame, (0, 0), blur)
         if noise > 0.0:
-            frame = frame + rng.normal(0.0, noise, shape)
-        yield np.clip(np.rint(frame), 0, 255).astype(np.uint8)
+            frame += np.float32(noise) * rng.standard_normal(shape, dtype=np.float32)
+        yield np.clip(np.rint(frame), 0, 255, out=frame).astype(np.uint8)

@@ -1,10 +1,10 @@
 """Tracking a dark body over a static background: centroid and pitch per frame.
 
 Each frame's difference from the background (the per-pixel median of up to
-`BACKGROUND_FRAMES` frames) is thresholded; the largest blob (connected component, OpenCV) is
-the body. Its centre and axis come from image moments weighted by the grey-level difference
-(not a binary mask), normalised by the local contrast of the body against the background
-(`_coverage`), over the blob grown by `GROW` px, so that antialiased or blurred
+`BACKGROUND_FRAMES` frames), smoothed, is thresholded; the largest blob (connected component,
+OpenCV) is the body. Its centre and axis come from image moments weighted by the grey-level
+difference (not a binary mask), normalised by the local contrast of the body against the
+background (`_coverage`), over the blob grown by `GROW` px, so that antialiased or blurred
 edges count by their darkness: the tracked point is the intensity centroid of the silhouette,
 which `render_frames` puts at the body's centre of mass. The axis angle (second moments) is
 resolved to the nose's direction by continuity from frame to frame and, for the whole track,
@@ -26,8 +26,13 @@ MIN_THRESHOLD = 12.0
 """Least grey-level difference from the background that counts as body."""
 NOISE_THRESHOLD = 5.0
 """The threshold is at least this many standard deviations of the frame's noise."""
-GROW = 3
-"""Pixels by which the blob is grown (dilated) to hold the weights of its soft edges."""
+SMOOTHING = 1.0
+"""Sigma [px] of the Gaussian smoothing of the difference before the threshold (the blob is
+found in the smoothed difference, the moments are taken from the unsmoothed one)."""
+GROW = 1
+"""Pixels by which the blob is grown (dilated) to hold the weights of its soft edges (the
+smoothed threshold reaches beyond them already; a wider margin adds noise and the ringing of
+H.264 around a thin body)."""
 AREA_RATIO = 2.0
 """A blob more than this factor larger or smaller than the median blob area is lost."""
 
@@ -92,7 +97,8 @@ def _blob(scene: np.ndarray, frame: np.ndarray) -> _Blob | str:
     """The body in `frame` over the background `scene` (grey levels), or the reason it is
     lost."""
     difference = scene - frame
-    mask = (difference > _threshold(difference)).astype(np.uint8)
+    smooth = cv2.GaussianBlur(difference, (0, 0), SMOOTHING)
+    mask = (smooth > _threshold(smooth)).astype(np.uint8)
     count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
     if count < 2:
         return "no body"
@@ -119,13 +125,14 @@ def _blob(scene: np.ndarray, frame: np.ndarray) -> _Blob | str:
 
 
 def _coverage(scene: np.ndarray, frame: np.ndarray, region: np.ndarray) -> np.ndarray:
-    """The fraction of each pixel the body covers, (scene - frame) / (scene - body level),
-    the body's level being the darkest grey (1st percentile) of `frame` within `region`:
-    the moment weights that do not depend on the background's brightness behind the body
-    (a body across the horizon keeps its centroid)."""
+    """The fraction of each pixel the body covers, (scene - frame) / (scene - body level) and
+    at least 0, the body's level being the darkest grey (1st percentile) of `frame` within
+    `region`: moment weights that do not depend on the background's brightness behind the
+    body (a body across the horizon keeps its centroid), without the negative weights of
+    compression ringing."""
     level = np.percentile(frame[region], 1.0)
     contrast = np.maximum(scene - level, MIN_THRESHOLD)
-    return (scene - frame) / contrast
+    return np.maximum((scene - frame) / contrast, 0.0)
 
 
 def _pointing(axis: np.ndarray, skew: np.ndarray) -> np.ndarray:
