@@ -152,6 +152,17 @@ def test_lost_frames_are_reported_and_left_out(fall, tmp_path, capsys):
     assert np.max(np.abs(x - fall.x[frame])) / camera.scale < 1.0
 
 
+def test_a_video_without_the_body_exits_1(fall, tmp_path, capsys):
+    camera = video.framing_camera(fall.x, fall.z, 0.5 * fall.length, FPS, SIZE)
+    blank = np.rint(video.background(camera, fall.ground, 0)).astype(np.uint8)
+    video.write_video(tmp_path / "empty.mp4", [blank] * 4, FPS)
+    out = tmp_path / "t.csv"
+    code, err = _run(capsys, "track", tmp_path / "empty.mp4", "--scale", 0.01, "--out", out)
+    report = json.loads((tmp_path / "t_report.json").read_text())
+    assert code == 1 and "lost 4 of 4 frames: 0, 1, 2, 3" in err and "tracking failed" in err
+    assert report["tracked"] == 0 and not out.exists()
+
+
 def test_render_then_track_on_the_command_line(fall, tmp_path, capsys):
     """`render` the first 1.2 s of the built-in drop test, `track` it with the camera file:
     the CSV of the one against the truth CSV of the other."""

@@ -254,7 +254,7 @@ def _track(args) -> int:
         numbers = ", ".join(str(k) for k in tracked.lost)
         print(f"lost {len(tracked.lost)} of {tracked.frames} frames: {numbers}", file=sys.stderr)
     if not tracked.frame.size:
-        print(f"error: no frame tracked (report: {report})", file=sys.stderr)
+        print(f"tracking failed: no frame tracked (report: {report})", file=sys.stderr)
         return 1
     path = write_summary_csv(args.out, _track_rows(tracked.t, tracked.x, tracked.z, tracked.theta))
     print(

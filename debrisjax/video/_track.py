@@ -80,7 +80,8 @@ class _Blob:
 
 def static_background(frames: np.ndarray) -> np.ndarray:
     """(height, width) float per-pixel median of up to `BACKGROUND_FRAMES` evenly spaced
-    `frames` (n, height, width): the scene without the moving body."""
+    `frames` (n, height, width): the scene without the moving body (a pixel the body covers
+    in more than half of those frames counts as background)."""
     pick = np.unique(np.linspace(0, len(frames) - 1, BACKGROUND_FRAMES).round().astype(int))
     return np.median(frames[pick], axis=0)
 
