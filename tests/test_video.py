@@ -109,6 +109,23 @@ def test_tracking_a_rendered_fall(fall, tmp_path, noise, blur):
     assert rms < 0.5 and worst < 1.0 and angle < 2.0
 
 
+@pytest.mark.parametrize("turns_per_second", [1.2, -0.9])
+def test_a_tumbling_body_is_unwrapped_over_full_turns(tmp_path, turns_per_second):
+    """A body turning 1.2 (or -0.9) turns a second along a parabola, 45 frames: the pitch
+    tracked over more than a full turn, nose end resolved, no jump of a half or full turn."""
+    t = np.arange(45) / FPS
+    spin = video.FilmedFall(
+        t=t, x=8.0 * t, z=20.0 - 4.9 * t**2, theta=0.4 + 2.0 * np.pi * turns_per_second * t,
+        length=1.2, radius=0.06, ground=0.0,
+    )  # fmt: skip
+    camera = video.framing_camera(spin.x, spin.z, 0.6, FPS, SIZE)
+    video.write_video(tmp_path / "spin.mp4", _frames(spin, camera, noise=2.0, blur=0.5), FPS)
+    tracked = video.track_frames(video.read_video(tmp_path / "spin.mp4")[0], camera)
+    rms, worst, angle = _errors(spin, tracked)
+    assert not tracked.lost and worst < 1.0 and angle < 2.0
+    assert abs(spin.theta[-1] - spin.theta[0]) > 2.0 * np.pi
+
+
 def _run(capsys, *argv) -> tuple[int, str]:
     """The exit code and stderr of the command line with `argv`."""
     code = main([str(a) for a in argv])
