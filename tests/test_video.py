@@ -134,13 +134,16 @@ def _run(capsys, *argv) -> tuple[int, str]:
 
 def test_lost_frames_are_reported_and_left_out(fall, tmp_path, capsys):
     """The camera frames the first half of the clip: the body then leaves it (to the right);
-    frames 3 and 4 are blank. The frames whose silhouette lies 2 px inside the frame are
-    tracked (within a pixel), those whose centre is outside are lost; none is interpolated."""
+    frames 3 and 4 are blank, frame 8 holds a large dark patch. The frames whose silhouette
+    lies 2 px inside the frame are tracked (within a pixel), those whose centre is outside
+    are lost; none is interpolated."""
     half = fall.t.size // 2
     camera = video.framing_camera(fall.x[:half], fall.z[:half], 0.5 * fall.length, FPS, SIZE)
     frames = _frames(fall, camera)
     blank = np.rint(video.background(camera, fall.ground, 0)).astype(np.uint8)
     frames[3] = frames[4] = blank
+    frames[8] = frames[8].copy()
+    frames[8][20:60, 200:240] = 40  # the largest blob, 5 times the body's area
     path = tmp_path / "leaving.mp4"
     video.write_video(path, frames, FPS)
     origin = f"{camera.origin[0]},{camera.origin[1]}"
@@ -154,13 +157,13 @@ def test_lost_frames_are_reported_and_left_out(fall, tmp_path, capsys):
     states = zip(fall.x, fall.z, fall.theta, strict=True)
     right = np.array([camera.pixels(*placed(body, *state).T)[0].max() for state in states])
     outside = np.flatnonzero(camera.pixels(fall.x, fall.z)[0] > SIZE[0] - 0.5)
-    assert code == 0 and lost[3] == lost[4] == "no body"
+    assert code == 0 and lost[3] == lost[4] == "no body" and lost[8].startswith("area ")
     assert outside.size > 5 and set(outside) <= set(lost)
-    assert set(lost) - {3, 4} == set(range(min(set(lost) - {3, 4}), fall.t.size))
+    assert set(lost) - {3, 4, 8} == set(range(min(set(lost) - {3, 4, 8}), fall.t.size))
     tracked = set(range(fall.t.size)) - set(lost)
-    assert set(np.flatnonzero(right < SIZE[0] - 3.0)) - {3, 4} <= tracked
+    assert set(np.flatnonzero(right < SIZE[0] - 3.0)) - {3, 4, 8} <= tracked
     assert tracked <= set(np.flatnonzero(right < SIZE[0] - 0.5))
-    assert f"lost {len(lost)} of {fall.t.size} frames: 3, 4, " in err
+    assert f"lost {len(lost)} of {fall.t.size} frames: 3, 4, 8, " in err
     with open(tmp_path / "t.csv") as f:
         rows = list(csv.DictReader(f))
     frame = np.rint(np.array([float(r["t [s]"]) for r in rows]) * FPS).astype(int)

@@ -113,7 +113,14 @@ def _blob(scene: np.ndarray, frame: np.ndarray) -> _Blob | str:
     kernel = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * GROW + 1, 2 * GROW + 1))
     region = cv2.dilate((labels[r0:r1, c0:c1] == k).astype(np.uint8), kernel) > 0
     weight = np.where(region, _coverage(scene[r0:r1, c0:c1], frame[r0:r1, c0:c1], region), 0.0)
-    rows, cols = np.mgrid[r0:r1, c0:c1]
+    return _moments(weight, r0, c0, int(area))
+
+
+def _moments(weight: np.ndarray, row: int, col: int, area: int) -> _Blob:
+    """The `_Blob` of the pixel weights `weight` (h, w) whose top-left pixel is (`row`,
+    `col`): centroid (first moments), axis (second central moments), third central moment
+    along the axis."""
+    rows, cols = np.mgrid[row : row + weight.shape[0], col : col + weight.shape[1]]
     total = weight.sum()
     px, py = (weight * cols).sum() / total, (weight * rows).sum() / total
     u, v = cols - px, py - rows  # z up
@@ -122,7 +129,7 @@ def _blob(scene: np.ndarray, frame: np.ndarray) -> _Blob | str:
     )
     along = u * np.cos(axis) + v * np.sin(axis)
     skew = (weight * along**3).sum() / total
-    return _Blob(float(px), float(py), float(axis), float(skew), int(area))
+    return _Blob(float(px), float(py), float(axis), float(skew), area)
 
 
 def _coverage(scene: np.ndarray, frame: np.ndarray, region: np.ndarray) -> np.ndarray:
@@ -140,7 +147,7 @@ def _pointing(axis: np.ndarray, skew: np.ndarray) -> np.ndarray:
     """Nose directions [rad] from axis angles `axis` (n,) (defined modulo pi) and third
     moments `skew` (n,) (positive when the nose points along the axis angle): continuous
     from frame to frame, half a turn added to all when most frames' nose points the other
-    way, the first in (-pi, pi]."""
+    way, the first in [-pi, pi)."""
     continuous = np.unwrap(axis, period=np.pi)
     flipped = np.round((continuous - axis) / np.pi) % 2 == 1
     votes = np.sign(np.where(flipped, -skew, skew)).sum()
