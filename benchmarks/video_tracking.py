@@ -29,7 +29,7 @@ def _row(fall, size, noise, blur, folder) -> dict:
     path = folder / "fall.mp4"
     start = time.perf_counter()
     frames = video.render_frames(fall.x, fall.z, fall.theta, camera, **body, noise=noise, blur=blur)
-    video.write_video(path, frames, 30.0)
+    path.write_bytes(video.encode_video(frames, 30.0)[0])
     rendered = time.perf_counter()
     decoded, _ = video.read_video(path)
     read = time.perf_counter()

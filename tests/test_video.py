@@ -41,6 +41,13 @@ def _frames(fall, camera, **options) -> list[np.ndarray]:
     return list(video.render_frames(fall.x, fall.z, fall.theta, camera, **body, **options))
 
 
+def _write(path: pathlib.Path, frames) -> int:
+    """Encode `frames` at `FPS` into the MP4 file `path`; the number of frames."""
+    data, count = video.encode_video(frames, FPS)
+    path.write_bytes(data)
+    return count
+
+
 def _errors(fall, tracked) -> tuple[float, float, float]:
     """(RMS, max) centroid error [px] and max angle error [deg] of `tracked` against `fall`."""
     camera = tracked.camera
@@ -93,9 +100,7 @@ def test_the_noise_is_reproducible(fall):
 def test_tracking_a_rendered_fall(fall, tmp_path, noise, blur):
     camera = video.framing_camera(fall.x, fall.z, 0.5 * fall.length, FPS, SIZE)
     path = tmp_path / "fall.mp4"
-    assert (
-        video.write_video(path, _frames(fall, camera, noise=noise, blur=blur), FPS) == fall.t.size
-    )
+    assert _write(path, _frames(fall, camera, noise=noise, blur=blur)) == fall.t.size
     with av.open(str(path)) as container:
         stream = container.streams.video[0]
         assert (stream.codec_context.name, stream.format.name) == ("h264", "yuv420p")
@@ -119,7 +124,7 @@ def test_a_tumbling_body_is_unwrapped_over_full_turns(tmp_path, turns_per_second
         length=1.2, radius=0.06, ground=0.0,
     )  # fmt: skip
     camera = video.framing_camera(spin.x, spin.z, 0.6, FPS, SIZE)
-    video.write_video(tmp_path / "spin.mp4", _frames(spin, camera, noise=2.0, blur=0.5), FPS)
+    _write(tmp_path / "spin.mp4", _frames(spin, camera, noise=2.0, blur=0.5))
     tracked = video.track_frames(video.read_video(tmp_path / "spin.mp4")[0], camera)
     rms, worst, angle = _errors(spin, tracked)
     assert not tracked.lost and worst < 1.0 and angle < 2.0
@@ -145,7 +150,7 @@ def test_lost_frames_are_reported_and_left_out(fall, tmp_path, capsys):
     frames[8] = frames[8].copy()
     frames[8][20:60, 200:240] = 40  # the largest blob, 5 times the body's area
     path = tmp_path / "leaving.mp4"
-    video.write_video(path, frames, FPS)
+    _write(path, frames)
     origin = f"{camera.origin[0]},{camera.origin[1]}"
     out = tmp_path / "t.csv"
     code, err = _run(
@@ -175,7 +180,7 @@ def test_lost_frames_are_reported_and_left_out(fall, tmp_path, capsys):
 def test_a_video_without_the_body_exits_1(fall, tmp_path, capsys):
     camera = video.framing_camera(fall.x, fall.z, 0.5 * fall.length, FPS, SIZE)
     blank = np.rint(video.background(camera, fall.ground, 0)).astype(np.uint8)
-    video.write_video(tmp_path / "empty.mp4", [blank] * 4, FPS)
+    _write(tmp_path / "empty.mp4", [blank] * 4)
     out = tmp_path / "t.csv"
     code, err = _run(capsys, "track", tmp_path / "empty.mp4", "--scale", 0.01, "--out", out)
     report = json.loads((tmp_path / "t_report.json").read_text())
@@ -256,7 +261,7 @@ def test_tracking_the_whole_fall_at_the_default_size(tmp_path):
     camera = video.framing_camera(whole.x, whole.z, 0.5 * whole.length, FPS)
     assert camera.size == (720, 960)
     path = tmp_path / "whole.mp4"
-    video.write_video(path, _frames(whole, camera, noise=4.0, blur=1.0), FPS)
+    _write(path, _frames(whole, camera, noise=4.0, blur=1.0))
     tracked = video.track_frames(video.read_video(path)[0], camera)
     rms, worst, angle = _errors(whole, tracked)
     print(f"whole fall: centroid RMS {rms:.3f} px, max {worst:.3f} px; angle max {angle:.3f} deg")

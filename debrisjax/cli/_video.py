@@ -163,7 +163,13 @@ def _render(args) -> int:
     video = _video_package()
     from importlib import resources
 
-    from debrisjax.io import load_scenario, writable_folder, write_json, write_summary_csv
+    from debrisjax.io import (
+        atomic_write,
+        load_scenario,
+        writable_folder,
+        write_json,
+        write_summary_csv,
+    )
 
     config = args.config or pathlib.Path(
         str(resources.files("debrisjax") / "examples" / "drop_test.toml")
@@ -186,10 +192,10 @@ def _render(args) -> int:
         seed=args.seed,
     )
     crf = video.DEFAULT_CRF if args.crf is None else args.crf
-    count = video.write_video(args.out, frames, args.fps, crf)
+    data, count = video.encode_video(frames, args.fps, crf)
     settings = {"noise": args.noise, "blur_px": args.blur, "seed": args.seed, "crf": crf}
     paths = [
-        args.out,
+        atomic_write(args.out, data),
         write_summary_csv(
             _sibling(args.out, "_truth.csv"), _track_rows(fall.t, fall.x, fall.z, fall.theta)
         ),

@@ -1,6 +1,7 @@
 """H.264 video files of grey frames (PyAV: FFmpeg's libx264 and decoders)."""
 
 import fractions
+import io
 import pathlib
 from collections.abc import Iterable
 
@@ -8,7 +9,7 @@ import av
 import numpy as np
 
 CODEC = "libx264"
-"""The encoder of `write_video` (H.264)."""
+"""The encoder of `encode_video` (H.264)."""
 PIXEL_FORMAT = "yuv420p"
 """The pixel format of the encoded frames (the one every player reads)."""
 PRESET = "veryfast"
@@ -18,15 +19,19 @@ DEFAULT_CRF = 18
 """Default constant rate factor of libx264 (0 lossless ... 51 worst; 18 is visually lossless)."""
 
 
-def write_video(path, frames: Iterable[np.ndarray], fps: float, crf: int = DEFAULT_CRF) -> int:
-    """Encode `frames` ((height, width) uint8 grey, all of one size) as H.264 (`CODEC`,
-    `PIXEL_FORMAT`, constant rate factor `crf`, `PRESET`, one frame every 1 / `fps` s) into
-    an MP4 file at `path`. Returns the number of frames written."""
+def encode_video(
+    frames: Iterable[np.ndarray], fps: float, crf: int = DEFAULT_CRF
+) -> tuple[bytes, int]:
+    """The MP4 file (bytes) of `frames` ((height, width) uint8 grey, all of one size) encoded
+    as H.264 (`CODEC`, `PIXEL_FORMAT`, constant rate factor `crf`, `PRESET`, one frame every
+    1 / `fps` s), and the number of frames in it. Held in memory: the caller writes the file
+    (e.g. atomically)."""
     if not 0 <= crf <= 51:
         raise ValueError(f"crf = {crf!r}: must be an integer in [0, 51]")
     rate = fractions.Fraction(fps).limit_denominator(1001)
+    buffer = io.BytesIO()
     count = 0
-    with av.open(str(path), mode="w") as container:
+    with av.open(buffer, mode="w", format="mp4") as container:
         stream = None
         for frame in frames:
             if stream is None:
@@ -40,9 +45,9 @@ def write_video(path, frames: Iterable[np.ndarray], fps: float, crf: int = DEFAU
             container.mux(stream.encode(picture))
             count += 1
         if stream is None:
-            raise ValueError(f"{path}: no frame to write")
+            raise ValueError("encode_video: no frame to encode")
         container.mux(stream.encode(None))
-    return count
+    return buffer.getvalue(), count
 
 
 def check_frame_size(shape: tuple[int, int]) -> None:
