@@ -111,6 +111,8 @@ def test_tracking_a_rendered_fall(fall, tmp_path, noise, blur):
     print(f"angle max {angle:.3f} deg")
     assert rate == FPS and not tracked.lost
     assert np.array_equal(tracked.t, fall.t)
+    track = tracked.as_track()
+    assert track.columns == ("x", "z", "theta") and np.array_equal(track.values["z"], tracked.z)
     assert rms < 0.5 and worst < 1.0 and angle < 2.0
 
 

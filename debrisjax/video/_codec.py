@@ -62,9 +62,10 @@ def check_frame_size(shape: tuple[int, int]) -> None:
 
 
 def read_video(path) -> tuple[np.ndarray, float]:
-    """The frames of the video at `path` as (frames, height, width) uint8 grey levels (the
-    luma plane) and its frame rate [1/s] from the container (NaN when it states none). Holds
-    every frame in memory. Raises ValueError for a file that is not a readable video."""
+    """The frames of the video at `path` as (frames, height, width) uint8 grey levels
+    (FFmpeg's conversion of any pixel format) and its frame rate [1/s] from the container
+    (NaN when it states none). Holds every frame in memory. Raises ValueError for a file
+    that is not a readable video."""
     path = pathlib.Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such video file")

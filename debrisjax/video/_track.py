@@ -18,6 +18,7 @@ import dataclasses
 import cv2
 import numpy as np
 
+from ..calibration import Track
 from ._camera import Camera
 
 BACKGROUND_FRAMES = 31
@@ -54,6 +55,10 @@ class TrackedPath:
     lost: dict[int, str]
     frames: int
     camera: Camera
+
+    def as_track(self) -> Track:
+        """The tracked frames as a `debrisjax.calibration.Track` (x, z, theta; no sigma)."""
+        return Track(self.t, {"x": self.x, "z": self.z, "theta": self.theta})
 
     def report(self) -> dict:
         """The content of the lost-frames JSON written beside the track."""
