@@ -222,7 +222,10 @@ def test_render_then_track_on_the_command_line(fall, tmp_path, capsys):
         (["render", "--fps", "-30"], "--fps -30.0"),
         (["render", "--noise", "-1"], "--noise -1.0"),
         (["render", "--blur", "-0.5"], "--blur -0.5"),
-        (["render", "--size", "15x16"], "--size 15x16"),
+        (["render", "--fps", "inf"], "--fps inf"),
+        (["render", "--fps", "5000"], "--fps 5000.0"),
+        (["render", "--noise", "nan"], "--noise nan"),
+        (["render", "--size", "15x16"], "--size '15x16'"),
         (["render", "--size", "wide"], "--size 'wide'"),
         (["render", "--crf", "52"], "--crf 52"),
         (["render", "--duration", "0"], "--duration 0.0"),
@@ -230,7 +233,9 @@ def test_render_then_track_on_the_command_line(fall, tmp_path, capsys):
         (["track", "v.mp4", "--scale", "-0.01"], "--scale -0.01"),
         (["track", "v.mp4"], "--scale"),
         (["track", "v.mp4", "--scale", "0.01", "--fps", "0"], "--fps 0.0"),
+        (["track", "v.mp4", "--scale", "inf"], "--scale inf"),
         (["track", "v.mp4", "--scale", "0.01", "--origin", "3"], "--origin '3'"),
+        (["track", "v.mp4", "--scale", "0.01", "--origin", "nan,2"], "--origin 'nan,2'"),
         (["track", "no_such.mp4", "--scale", "0.01"], "no_such.mp4"),
         (["track", "not_a_video.mp4", "--scale", "0.01"], "not a readable video"),
         (["track", "v.mp4", "--camera", "not_a_video.mp4"], "--camera"),
@@ -242,6 +247,12 @@ def test_bad_options_exit_2_naming_the_option(argv, named, tmp_path, capsys, mon
     code, err = _run(capsys, *argv, "--out", tmp_path / "out.mp4")
     assert code == 2 and err.count("error:") == 1 and named in err, err
     assert not (tmp_path / "out.mp4").exists()
+
+
+def test_the_parser_states_the_default_crf():
+    from debrisjax.cli import _video
+
+    assert _video.DEFAULT_CRF == video.DEFAULT_CRF
 
 
 def test_without_the_video_extra_the_commands_name_it(tmp_path, capsys, monkeypatch):

@@ -10,11 +10,17 @@ usage error (also: the `video` extra is not installed).
 """
 
 import json
+import math
 import pathlib
 import sys
 
 EXTRA = 'pip install "debrisjax[video]"'
 """How to install what `render` and `track` need (PyAV and OpenCV)."""
+DEFAULT_CRF = 18
+"""Default H.264 constant rate factor of `render` (`debrisjax.video.DEFAULT_CRF`, not imported
+here: the parser imports neither PyAV nor NumPy)."""
+MAX_FPS = 1000.0
+"""Highest frame rate of `render` [1/s]."""
 TRACK_HEADER = ("t [s]", "x [m]", "z [m]", "theta [deg]")
 """The columns of a track CSV (the calibration's track loader reads them)."""
 
@@ -57,9 +63,9 @@ def register(commands) -> None:
     render.add_argument(
         "--crf",
         type=int,
-        default=None,
+        default=DEFAULT_CRF,
         metavar="N",
-        help="H.264 constant rate factor, 0-51 (default: 18)",
+        help="H.264 constant rate factor, 0 (lossless) to 51 (default: %(default)s)",
     )
     render.add_argument(
         "--duration",
@@ -109,42 +115,47 @@ def _video_package():
     return debrisjax.video
 
 
-def _positive(option: str, value) -> None:
+def _require(option: str, value, ok: bool, allowed: str) -> None:
+    """Raise ConfigError naming `option` and `value` unless `ok`; `allowed` says what is."""
     from debrisjax.io import ConfigError
 
-    if value is not None and not value > 0:
-        raise ConfigError(f"{option} {value!r}: must be a number > 0", key=option)
+    if not ok:
+        raise ConfigError(f"{option} {value!r}: must be {allowed}", key=option)
 
 
 def _pair(option: str, text: str, separator: str, kind=float) -> tuple:
-    from debrisjax.io import ConfigError
-
+    """The two finite numbers of `text` ('A<separator>B'), or a ConfigError naming `option`."""
     try:
         first, second = (kind(part) for part in text.split(separator))
     except ValueError:
-        raise ConfigError(
-            f"{option} {text!r}: expected two numbers separated by {separator!r}", key=option
-        ) from None
+        first = second = math.nan
+    _require(
+        option,
+        text,
+        math.isfinite(first) and math.isfinite(second),
+        f"two numbers separated by {separator!r}",
+    )
     return first, second
 
 
-def _check_render(args) -> None:
-    from debrisjax.io import ConfigError
-
-    _positive("--fps", args.fps)
-    _positive("--duration", args.duration)
-    if not args.noise >= 0:
-        raise ConfigError(f"--noise {args.noise!r}: must be a grey-level sigma >= 0", "--noise")
-    if not args.blur >= 0:
-        raise ConfigError(f"--blur {args.blur!r}: must be a sigma >= 0 [px]", "--blur")
-    if args.crf is not None and not 0 <= args.crf <= 51:
-        raise ConfigError(f"--crf {args.crf}: must be an integer in [0, 51]", "--crf")
-    if args.size is not None:
-        width, height = _pair("--size", args.size.lower(), "x", int)
-        if not (width >= 16 and height >= 16 and width % 2 == 0 and height % 2 == 0):
-            raise ConfigError(
-                f"--size {args.size}: width and height must be even and at least 16", "--size"
-            )
+def _render_size(args) -> tuple[int, int] | None:
+    """The checked options of `render`; the frame size (width, height) [px] or None."""
+    _require("--fps", args.fps, 0 < args.fps <= MAX_FPS, f"a frame rate in (0, {MAX_FPS:g}]")
+    duration = args.duration
+    _require("--duration", duration, duration is None or 0 < duration < math.inf, "a time > 0 [s]")
+    for option, value in (("--noise", args.noise), ("--blur", args.blur)):
+        _require(option, value, 0 <= value < math.inf, "a finite sigma >= 0")
+    _require("--crf", args.crf, 0 <= args.crf <= 51, "an integer in [0, 51]")
+    if args.size is None:
+        return None
+    width, height = _pair("--size", args.size.lower(), "x", int)
+    _require(
+        "--size",
+        args.size,
+        min(width, height) >= 16 and width % 2 == height % 2 == 0,
+        "WxH, both even and at least 16",
+    )
+    return width, height
 
 
 def _track_rows(t, x, z, theta):
@@ -159,7 +170,7 @@ def _sibling(path: pathlib.Path, suffix: str) -> pathlib.Path:
 
 
 def _render(args) -> int:
-    _check_render(args)
+    size = _render_size(args)
     video = _video_package()
     from importlib import resources
 
@@ -177,7 +188,6 @@ def _render(args) -> int:
     scenario = load_scenario(config)
     writable_folder(args.out.parent, "--out")
     fall = video.filmed_fall(scenario, args.fps, args.duration)
-    size = None if args.size is None else _pair("--size", args.size.lower(), "x", int)
     camera = video.framing_camera(fall.x, fall.z, 0.5 * fall.length, args.fps, size)
     frames = video.render_frames(
         fall.x,
@@ -191,9 +201,8 @@ def _render(args) -> int:
         blur=args.blur,
         seed=args.seed,
     )
-    crf = video.DEFAULT_CRF if args.crf is None else args.crf
-    data, count = video.encode_video(frames, args.fps, crf)
-    settings = {"noise": args.noise, "blur_px": args.blur, "seed": args.seed, "crf": crf}
+    data, count = video.encode_video(frames, args.fps, args.crf)
+    settings = {"noise": args.noise, "blur_px": args.blur, "seed": args.seed, "crf": args.crf}
     paths = [
         atomic_write(args.out, data),
         write_summary_csv(
@@ -206,7 +215,7 @@ def _render(args) -> int:
     ]
     print(
         f"{scenario.name}: {count} frames of {camera.size[0]}x{camera.size[1]} px at "
-        f"{args.fps:g} fps ({fall.t[-1]:.3f} s), {camera.scale:.5g} m/px, H.264 crf {crf}"
+        f"{args.fps:g} fps ({fall.t[-1]:.3f} s), {camera.scale:.5g} m/px, H.264 crf {args.crf}"
     )
     print("wrote:")
     for path in paths:
@@ -215,23 +224,21 @@ def _render(args) -> int:
 
 
 def _camera_file(path: pathlib.Path | None) -> dict:
+    """{"scale", "origin", "fps"} of the camera file at `path` (`render`'s), {} for None."""
     from debrisjax.io import ConfigError, read_text
 
     if path is None:
         return {}
+    text = read_text(path, f"--camera {path}", "--camera")
     try:
-        data = json.loads(read_text(path, f"--camera {path}", "--camera"))
-        return {
-            "scale": float(data["scale_m_per_px"]),
-            "origin": tuple(float(v) for v in data["origin_px"]),
-            "fps": float(data["fps"]),
-        }
+        data = json.loads(text)
+        scale, fps = float(data["scale_m_per_px"]), float(data["fps"])
+        origin_x, origin_y = (float(v) for v in data["origin_px"])
     except (ValueError, KeyError, TypeError) as exc:
-        if isinstance(exc, ConfigError):
-            raise
         raise ConfigError(
             f"--camera {path}: not a camera file of `debrisjax render` ({exc!r})", "--camera"
         ) from None
+    return {"scale": scale, "origin": (origin_x, origin_y), "fps": fps}
 
 
 def _track(args) -> int:
@@ -239,17 +246,18 @@ def _track(args) -> int:
 
     camera = _camera_file(args.camera)
     scale = args.scale if args.scale is not None else camera.get("scale")
-    _positive("--scale", scale)
-    _positive("--fps", args.fps)
     if scale is None:
         raise ConfigError("--scale: required (metres per pixel), or give --camera", "--scale")
+    _require("--scale", scale, 0 < scale < math.inf, "a finite number > 0 [m/px]")
+    fps = args.fps
+    _require("--fps", fps, fps is None or 0 < fps <= MAX_FPS, f"a frame rate in (0, {MAX_FPS:g}]")
     origin = camera.get("origin") if args.origin is None else _pair("--origin", args.origin, ",")
     video = _video_package()
     from debrisjax.io import writable_folder, write_json, write_summary_csv
 
     writable_folder(args.out.parent, "--out")
     frames, rate = video.read_video(args.video)
-    fps = args.fps or camera.get("fps") or rate
+    fps = fps or camera.get("fps") or rate
     if not fps > 0:  # also NaN: the container states no rate
         raise ConfigError(f"{args.video}: the video states no frame rate; give --fps", "--fps")
     height, width = frames.shape[1:]
