@@ -249,6 +249,20 @@ def test_bad_options_exit_2_naming_the_option(argv, named, tmp_path, capsys, mon
     assert not (tmp_path / "out.mp4").exists()
 
 
+def test_an_unwritable_out_fails_before_the_work(tmp_path, capsys, monkeypatch):
+    def started(*args, **kwargs):
+        raise AssertionError("the work started before --out was checked")
+
+    monkeypatch.setattr(video, "filmed_fall", started)
+    monkeypatch.setattr(video, "read_video", started)
+    (tmp_path / "file").write_text("")
+    below_a_file = tmp_path / "file" / "out"
+    code, err = _run(capsys, "render", "--out", below_a_file / "v.mp4")
+    assert code == 2 and err.startswith(f"error: --out {below_a_file}: cannot write")
+    code, err = _run(capsys, "track", "v.mp4", "--scale", 0.01, "--out", below_a_file / "t.csv")
+    assert code == 2 and err.startswith(f"error: --out {below_a_file}: cannot write")
+
+
 def test_the_parser_states_the_default_crf():
     from debrisjax.cli import _video
 
