@@ -74,14 +74,20 @@ def test_the_silhouette_centroid_is_the_centre_of_mass():
         assert box.sum() * camera.scale**2 == pytest.approx(1.75 * 1.2 * 0.06, rel=1e-3)
 
 
-def test_the_default_camera_frames_the_whole_fall(fall):
-    camera = video.framing_camera(fall.x, fall.z, 0.5 * fall.length, FPS)
-    px, py = camera.pixels(fall.x, fall.z)
+def test_the_default_camera_frames_the_fall_with_its_margins(fall):
+    """Every centre, the body's half-length around it, lies within the 8 % margins; the fall
+    fills the frame between them along one axis (the scale is the smallest that fits), and is
+    centred along the other."""
+    reach = 0.5 * fall.length
+    camera = video.framing_camera(fall.x, fall.z, reach, FPS)
     width, height = camera.size
-    assert (width, height) == (1280, 720)  # this part of the drop test is wider than tall
-    margin = 0.08 * height + 0.5 * fall.length / camera.scale - 1.0
-    assert px.min() >= margin and px.max() <= width - 1 - margin
-    assert py.min() >= margin and py.max() <= height - 1 - margin
+    assert (width, height) == (1280, 720)  # the filmed 1.2 s are wider than tall
+    px, py = camera.pixels(fall.x, fall.z)
+    left, right = px.min() - reach / camera.scale, px.max() + reach / camera.scale
+    top, bottom = py.min() - reach / camera.scale, py.max() + reach / camera.scale
+    assert left == pytest.approx(0.08 * width - 0.5) and right == pytest.approx(0.92 * width - 0.5)
+    assert top > 0.08 * height - 0.5 and bottom < 0.92 * height - 0.5
+    assert top + bottom == pytest.approx(height - 1.0)
     assert np.allclose(camera.metres(px, py), (fall.x, fall.z))
 
 
