@@ -1,4 +1,5 @@
-"""`debrisjax footprint CONFIG --samples N --out DIR`: a Monte Carlo impact footprint.
+"""`debrisjax footprint CONFIG --samples N --out DIR [--calibration FILE]`: a Monte Carlo impact
+footprint (of a calibrated drop test with `--calibration` or a [calibration] table).
 
 Writes to DIR: `samples/` (the Parquet `samples` table, one row per sample), `manifest.json`,
 `summary.json` (counts by status, failures, speed), `footprint.json` (mean, covariance, sigma
@@ -31,6 +32,13 @@ def register(commands) -> None:
     )
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed (default: 0)")
     parser.add_argument(
+        "--calibration",
+        type=pathlib.Path,
+        metavar="FILE",
+        help="calibration.json of `debrisjax calibrate`: its fitted keys at their fitted values, "
+        "dispersed by the fit (as a [calibration] table with this file)",
+    )
+    parser.add_argument(
         "--chunk",
         type=int,
         default=1024,
@@ -61,7 +69,7 @@ def _run(args) -> int:
         use_every_core()  # before JAX's first computation; Dask workers use one core each
     from debrisjax.io import load_scenario, run_footprint, writable_folder
 
-    scenario = load_scenario(args.config)
+    scenario = load_scenario(args.config, calibration=args.calibration)
     writable_folder(args.out)  # fail before the simulation, not after
     summary = run_footprint(
         scenario,
@@ -78,6 +86,12 @@ def _run(args) -> int:
     counts = ", ".join(f"{label} {n}" for label, n in sorted(summary["status_counts"].items()))
     resumed = f", {summary['resumed']} were done before" if summary["resumed"] else ""
     print(f"{scenario.name}: {summary['samples']} samples (seed {summary['seed']})")
+    if "calibration" in scenario.resolved:
+        calibration = scenario.resolved["calibration"]
+        print(
+            f"  calibrated by {calibration['file']} ({calibration['use']}): "
+            f"{', '.join(calibration['keys'])}"
+        )
     print(
         f"  computed {summary['computed']} in {summary['elapsed_s']:.1f} s "
         f"({summary['samples_per_s']:.0f} samples/s, {summary['execution']}){resumed}"

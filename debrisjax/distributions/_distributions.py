@@ -209,3 +209,37 @@ class MultivariateNormal(AbstractDistribution):
 
     def covariance(self):
         return self.correlation * jnp.outer(self.scale, self.scale)
+
+
+class Empirical(AbstractDistribution):
+    """The empirical distribution of `samples` (m, n): each draw is one of the m rows, chosen
+    uniformly (e.g. the draws of a posterior). `mean()` and `covariance()` are those of the
+    rows (the covariance with divisor m: the distribution's own, not an unbiased estimate)."""
+
+    samples: Float[Array, "m n"]
+
+    def __init__(self, samples):
+        self.samples = jnp.asarray(samples, float)
+
+    def __check_init__(self):
+        if self.samples.ndim != 2 or self.samples.shape[0] < 1:
+            raise ValueError(
+                f"Empirical samples must have shape (m, n) with m >= 1 rows, got "
+                f"{self.samples.shape}"
+            )
+        if is_concrete(self.samples) and not np.all(np.isfinite(np.asarray(self.samples))):
+            raise ValueError("Empirical samples must be finite")
+
+    @property
+    def size(self) -> int:
+        return self.samples.shape[1]
+
+    def sample(self, key):
+        return self.samples[jax.random.randint(key, (), 0, self.samples.shape[0])]
+
+    def mean(self):
+        return jnp.mean(self.samples, axis=0)
+
+    def covariance(self):
+        centred = self.samples - self.mean()
+        return centred.T @ centred / float(self.samples.shape[0])

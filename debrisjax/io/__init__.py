@@ -33,6 +33,7 @@ from ._sample_store import read_manifest as read_manifest
 from ._sample_store import read_samples as read_samples
 from ._schema import flatten as flatten
 from ._sized import output_times as output_times
+from ._track_file import load_track as load_track
 from ._units import PARSE_ERRORS as PARSE_ERRORS
 from ._units import parse_quantity as parse_quantity
 from ._units import registry as registry

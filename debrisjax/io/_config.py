@@ -29,6 +29,9 @@ Schema (a plain number is SI; a string carries units, e.g. "10 km", "30 deg"):
                   clockwise): places impact points on the WGS84 ellipsoid
     [dispersion]  a distribution for any key of `Scenario.parameters()`: see
                   `debrisjax.io._dispersion`
+    [calibration] file (a calibration.json of `debrisjax calibrate`, relative to the config's
+                  folder), use = "covariance" | "posterior": the fitted keys at their fitted
+                  values, dispersed by the fit; see `debrisjax.io._calibration_config`
 """
 
 import dataclasses
@@ -40,13 +43,24 @@ import tomllib
 from .. import SOLVERS, Environment
 from .._config_error import ConfigError, core_errors
 from .._ranges import check
-from ..scenario import BRANCHES, GRAVITY_MODELS, MODELS, Scenario
+from ..scenario import BRANCHES, GRAVITY_MODELS, MODELS, Scenario, check_parameter_keys
+from ._calibration_config import read_calibration, with_fitted_dispersion, with_values
 from ._dispersion import read_dispersion
 from ._files import read_text
 from ._schema import MAX_DEPTH, Reader, check_depth
 from ._sections import read_atmosphere, read_body, read_initial, read_wind
 
-TOP_KEYS = ("name", "body", "initial", "atmosphere", "wind", "simulation", "dispersion", "site")
+TOP_KEYS = (
+    "name",
+    "body",
+    "initial",
+    "atmosphere",
+    "wind",
+    "simulation",
+    "dispersion",
+    "site",
+    "calibration",
+)
 SIMULATION_KEYS = (
     "model",
     "branch",
@@ -68,11 +82,17 @@ def default_config_path() -> pathlib.Path:
     return pathlib.Path(str(importlib.resources.files("debrisjax") / "examples" / "default.toml"))
 
 
-def load_scenario(path=None) -> Scenario:
-    """A `Scenario` from a TOML file (`None`: the built-in default example). Raises
+def load_scenario(path=None, calibration=None) -> Scenario:
+    """A `Scenario` from a TOML file (`None`: the built-in default example); `calibration`:
+    the path of a calibration.json to use as the config's [calibration] file. Raises
     `ConfigError` for a missing file, TOML syntax errors and every invalid value."""
     path = default_config_path() if path is None else pathlib.Path(path)
-    return scenario_from_dict(read_toml(path), path.resolve().parent, default_name=path.stem)
+    data = read_toml(path)
+    if calibration is not None:
+        table = data.get("calibration")
+        table = table if isinstance(table, dict) else {}
+        data["calibration"] = {**table, "file": str(pathlib.Path(calibration).resolve())}
+    return scenario_from_dict(data, path.resolve().parent, default_name=path.stem)
 
 
 def read_toml(path: pathlib.Path) -> dict:
@@ -98,6 +118,8 @@ def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenari
     """A `Scenario` from a parsed config; relative file paths are taken from `base_dir`."""
     reader = Reader(pathlib.Path(base_dir))
     check_depth(data, "config")
+    if "calibration" in data:
+        return _calibrated_scenario(reader, data, default_name)
     reader.table(data, "", TOP_KEYS, required=("body", "initial"))
     if isinstance(data["body"], list):
         raise ConfigError(
@@ -156,6 +178,22 @@ def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenari
     dispersion, dispersion_resolved = read_dispersion(scenario, data["dispersion"])
     resolved["dispersion"] = dispersion_resolved
     return dataclasses.replace(scenario, dispersion=dispersion, site=site)
+
+
+def _calibrated_scenario(reader: Reader, data: dict, default_name: str) -> Scenario:
+    """The scenario of a config with [calibration]: its fitted keys (checked to be parameters
+    of the config's scenario) at their fitted values, dispersed by the fit."""
+    fitted = read_calibration(reader, data["calibration"])
+    plain = {key: value for key, value in data.items() if key != "calibration"}
+    check_parameter_keys(
+        scenario_from_dict(plain, reader.base_dir, default_name=default_name),
+        list(fitted.values),
+        "calibration.file",
+    )
+    scenario = scenario_from_dict(
+        with_values(plain, fitted.values), reader.base_dir, default_name=default_name
+    )
+    return with_fitted_dispersion(scenario, fitted)
 
 
 def _read_site(reader: Reader, data) -> dict:

@@ -1,0 +1,121 @@
+"""The [calibration] table of a config: a calibration's fitted keys as nominal values and
+dispersions.
+
+    [calibration]
+    file = "fit/calibration.json"   # relative to the config's folder
+    use = "covariance"              # or "posterior": the draws of fit/posterior.parquet
+
+The fitted keys take their fitted values as nominal and are dispersed jointly: by the
+multivariate normal of the fitted covariance (`use = "covariance"`), or by resampling the
+posterior draws (`use = "posterior"`, `debrisjax.distributions.Empirical`). The other keys
+are dispersed as [dispersion] says; a fitted key may not be in [dispersion] too. The time
+offset `track.t0` is the track clock's, not the scenario's, and is left out.
+"""
+
+import copy
+import dataclasses
+import hashlib
+import pathlib
+
+import numpy as np
+
+from .._config_error import ConfigError
+from ..distributions import AbstractDistribution, Dispersion, Empirical, MultivariateNormal
+from ._calibration_files import (
+    POSTERIOR_FILE,
+    TIME_OFFSET_KEY,
+    load_calibration,
+    read_posterior_draws,
+)
+from ._schema import Reader
+
+USES = ("covariance", "posterior")
+
+
+@dataclasses.dataclass(frozen=True)
+class FittedDispersion:
+    """The fitted `values` {key: SI} of a calibration and the `distribution` of its keys
+    (in `values` order); `resolved` is what the run records ([calibration] resolved)."""
+
+    values: dict[str, float]
+    distribution: AbstractDistribution
+    resolved: dict
+
+
+def read_calibration(reader: Reader, data) -> FittedDispersion:
+    """[calibration] -> its `FittedDispersion`; the file's path relative to the config's
+    folder. Raises `ConfigError` naming the key for a bad table, file or covariance."""
+    table = reader.table(data, "calibration", ("file", "use"), required=("file",))
+    path = reader.file(table, "calibration", "file")
+    use = reader.choice(table, "calibration", "use", USES, "covariance")
+    fit = load_calibration(path)
+    if TIME_OFFSET_KEY in fit.keys:
+        fit = fit.without(TIME_OFFSET_KEY)
+    if not fit.keys:
+        raise ConfigError(
+            f"calibration.file = {str(path)!r}: fits no scenario parameter (only "
+            f"{TIME_OFFSET_KEY})",
+            key="calibration.file",
+        )
+    resolved = {
+        "file": str(path),
+        "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+        "use": use,
+        "keys": list(fit.keys),
+        "values": fit.values.tolist(),
+    }
+    if use == "covariance":
+        distribution = _normal(fit.values, fit.covariance, path)
+        resolved["covariance"] = fit.covariance.tolist()
+    else:
+        draws_path = path.parent / POSTERIOR_FILE
+        distribution = Empirical(read_posterior_draws(draws_path, fit.keys))
+        resolved["posterior_file"] = str(draws_path)
+        resolved["posterior_draws"] = int(distribution.samples.shape[0])
+    values = dict(zip(fit.keys, fit.values.tolist(), strict=True))
+    return FittedDispersion(values, distribution, resolved)
+
+
+def _normal(mean: np.ndarray, covariance: np.ndarray, path: pathlib.Path) -> MultivariateNormal:
+    """The multivariate normal of `mean` and `covariance`, which must be positive definite."""
+    std = np.sqrt(np.diag(covariance))
+    if np.any(std <= 0) or np.any(np.linalg.eigvalsh(covariance / np.outer(std, std)) <= 1e-12):
+        raise ConfigError(
+            f"calibration.file = {str(path)!r}: the fitted covariance is not positive definite "
+            "(a parameter not identified by the track); fit fewer keys, or use = 'posterior'",
+            key="calibration.file",
+        )
+    return MultivariateNormal(mean, std, covariance / np.outer(std, std))
+
+
+def with_values(data: dict, values: dict[str, float]) -> dict:
+    """A copy of the config `data` with `values` {key path: SI number} in place."""
+    data = copy.deepcopy(data)
+    for key, value in values.items():
+        *tables, name = key.split(".")
+        node = data
+        for part in tables:
+            node = node.setdefault(part, {})
+        node[name] = value
+    return data
+
+
+def with_fitted_dispersion(scenario, fitted: FittedDispersion):
+    """`scenario` with the fitted keys dispersed by `fitted.distribution` beside its own
+    [dispersion], and [calibration] in its resolved config. Raises `ConfigError` for a
+    fitted key that [dispersion] disperses too."""
+    keys = tuple(fitted.values)
+    both = [key for key in keys if key in scenario.dispersion.names]
+    if both:
+        raise ConfigError(
+            f'dispersion."{both[0]}": is fitted by calibration.file '
+            f"{fitted.resolved['file']!r}, which disperses it by its fit; take it out of "
+            "[dispersion] (or out of the fit)",
+            key=f"dispersion.{both[0]}",
+        )
+    dispersion = Dispersion(
+        (*scenario.dispersion.groups, keys),
+        (*scenario.dispersion.distributions, fitted.distribution),
+    )
+    resolved = {**scenario.resolved, "calibration": fitted.resolved}
+    return dataclasses.replace(scenario, dispersion=dispersion, resolved=resolved)
