@@ -241,5 +241,5 @@ class Empirical(AbstractDistribution):
         return jnp.mean(self.samples, axis=0)
 
     def covariance(self):
-        centred = self.samples - self.mean()
+        centred = self.samples - self.mean()[None, :]
         return centred.T @ centred / float(self.samples.shape[0])

@@ -6,6 +6,13 @@ from .._config_error import ConfigError as ConfigError
 from ._batch import load_scenarios as load_scenarios
 from ._batch import scenarios_from_dict as scenarios_from_dict
 from ._batch import simulate_scenarios as simulate_scenarios
+from ._calibrated_toml import write_calibrated_toml as write_calibrated_toml
+from ._calibration_files import CalibrationFile as CalibrationFile
+from ._calibration_files import load_calibration as load_calibration
+from ._calibration_files import write_calibration_json as write_calibration_json
+from ._calibration_files import write_convergence_csv as write_convergence_csv
+from ._calibration_files import write_posterior_parquet as write_posterior_parquet
+from ._calibration_files import write_residuals_csv as write_residuals_csv
 from ._config import default_config_path as default_config_path
 from ._config import load_scenario as load_scenario
 from ._config import read_toml as read_toml
