@@ -1,7 +1,10 @@
-"""Figures of simulated falls, impact footprints and safety-area envelopes (matplotlib, Agg
-canvas, no pyplot state)."""
+"""Figures of simulated falls, calibrations, impact footprints and safety-area envelopes
+(matplotlib, Agg canvas, no pyplot state)."""
 
 from ._animation import animate_flight as animate_flight
+from ._calibration import plot_calibration_fit as plot_calibration_fit
+from ._calibration import plot_calibration_residuals as plot_calibration_residuals
+from ._calibration import write_calibration_figures as write_calibration_figures
 from ._envelope import plot_envelope as plot_envelope
 from ._flight import plot_flight as plot_flight
 from ._footprint import plot_footprint as plot_footprint
