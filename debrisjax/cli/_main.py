@@ -29,6 +29,7 @@ _EXTRA_COMMANDS.append(importlib.import_module("._sweep", __package__).register)
 _EXTRA_COMMANDS.append(importlib.import_module("._footprint", __package__).register)
 _EXTRA_COMMANDS.append(importlib.import_module("._safety", __package__).register)
 _EXTRA_COMMANDS.append(importlib.import_module("._sensitivity", __package__).register)
+_EXTRA_COMMANDS.append(importlib.import_module("._calibrate", __package__).register)
 
 CACHE_ENV = "DEBRISJAX_CACHE_DIR"
 """Environment variable overriding the folder of the persistent compilation cache."""

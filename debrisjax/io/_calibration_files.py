@@ -25,26 +25,21 @@ TIME_OFFSET_KEY = "track.t0"
 def write_calibration_json(path, calibration, units: dict[str, str], **context) -> pathlib.Path:
     """Write `calibration.as_dict()` (the issue's keys: parameters {key: value, std, initial},
     correlation, covariance, residual_rms, chi2_per_dof, iterations, converged,
-    condition_number, warnings), with `units` {key: SI unit} of the keys, the `sigma`
-    {column: SI or None} used, the final costs of the `starts` and the `context` given (e.g.
-    config and track paths). Non-finite numbers are written as null."""
+    condition_number, warnings; and what else the fit reports), with `units` {key: SI unit}
+    of the fitted keys (from the scenario's units; track.t0 in s), the SI unit of each
+    residual_rms column and the `context` given (e.g. config and track paths). Non-finite
+    numbers are written as null."""
     from .. import __version__
 
     data = calibration.as_dict()
     keys = list(data["parameters"])
     data["units"] = {key: _unit_of(key, units) for key in keys}
     data["residual_units"] = {column: TRACK_COLUMNS[column] for column in data["residual_rms"]}
-    data["sigma"] = {c: _float_or_none(s) for c, s in dict(calibration.sigma).items()}
-    data["starts"] = [float(cost) for cost in np.ravel(calibration.starts)]
     return write_json(path, {**data, **context, "debrisjax_version": __version__})
 
 
 def _unit_of(key: str, units: dict[str, str]) -> str:
     return "s" if key == TIME_OFFSET_KEY else units.get(key, "")
-
-
-def _float_or_none(value):
-    return None if value is None else float(value)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -138,7 +133,7 @@ def write_residuals_csv(path, residuals: dict) -> pathlib.Path:
     header = [f"{name} [{units[name]}]" if name in units else name for name in names]
     si = ", ".join(f"{column} in {unit}" for column, unit in TRACK_COLUMNS.items())
     with atomic_open(path) as f:
-        f.write(f"# residual = observed - simulated; SI units: {si}\n")
+        f.write(f"# SI units of observed, simulated and residual: {si}\n")
         writer = csv.writer(f, lineterminator="\n")
         writer.writerow(header)
         for row in zip(*(np.asarray(residuals[name]).tolist() for name in names), strict=True):

@@ -16,10 +16,11 @@ _AXES = {
 """Observed column -> (axis label, factor from SI to the plotted unit)."""
 
 
-def plot_calibration_fit(track, fitted: dict) -> Figure:
+def plot_calibration_fit(track, fitted: dict, sigma: dict | None = None) -> Figure:
     """The tracked points of `track` (a `debrisjax.calibration.Track`; error bars of its
-    per-point sigma) and the `fitted` trajectory ({t (m,) [s] in the track's clock, x, z,
-    theta (m,) [SI]}): the x-z path (when both are tracked), then each column against time."""
+    per-point sigma, else of the common `sigma` {column: SI or None} the fit used) and the
+    `fitted` trajectory ({t (m,) [s] in the track's clock, x, z, theta (m,) [SI]}): the x-z
+    path (when both are tracked), then each column against time."""
     columns = track.columns
     path = "x" in columns and "z" in columns
     panels = len(columns) + path
@@ -38,11 +39,12 @@ def plot_calibration_fit(track, fitted: dict) -> Figure:
     for ax, name in zip(axes, columns, strict=True):
         label, factor = _AXES[name]
         ax.plot(fitted["t"], factor * np.asarray(fitted[name]), color="C0", label="fitted model")
-        sigma = track.sigma.get(name)
+        error = track.sigma.get(name)
+        error = (sigma or {}).get(name) if error is None else error
         ax.errorbar(
             track.t,
             factor * track.values[name],
-            yerr=None if sigma is None else factor * sigma,
+            yerr=None if error is None else factor * np.asarray(error),
             fmt=".",
             color="C3",
             label="track",
@@ -76,12 +78,12 @@ def plot_calibration_residuals(residuals: dict) -> Figure:
     return figure
 
 
-def write_calibration_figures(track, fitted: dict, residuals: dict, out_dir) -> list:
+def write_calibration_figures(track, fitted: dict, residuals: dict, out_dir, sigma=None) -> list:
     """Write `calibration_fit.png` (`plot_calibration_fit`) and `calibration_residuals.png`
     (`plot_calibration_residuals`) into `out_dir`; returns their paths."""
     out_dir = pathlib.Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     return [
-        save_png(plot_calibration_fit(track, fitted), out_dir / "calibration_fit.png"),
+        save_png(plot_calibration_fit(track, fitted, sigma), out_dir / "calibration_fit.png"),
         save_png(plot_calibration_residuals(residuals), out_dir / "calibration_residuals.png"),
     ]

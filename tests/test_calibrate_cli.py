@@ -1,0 +1,130 @@
+"""`debrisjax calibrate`: bad tracks and options exit 2 with one error line naming the row and
+column or the option; end to end on a synthetic track of the drop test, the fit recovers the
+truth it was made from and writes every file (calibration.json read back equal)."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import debrisjax as dj
+from debrisjax.cli import main
+from debrisjax.io import load_calibration, load_scenario
+from debrisjax.scenario import build_case, parameters, simulate_case
+
+DROP_TEST = dj.io.default_config_path().with_name("drop_test.toml")
+TRUTH = {"body.aero.CD0": 0.6, "body.aero.CM_alpha": -0.7}  # the config's: 0.5 and -0.5
+SIGMA = {"x": 0.02, "z": 0.02, "theta": np.radians(1.0)}
+TIMES = np.arange(0.0, 3.5, 0.1)  # the fall lasts about 3.7 s
+
+
+def _synthetic_track(path, seed: int = 0):
+    """The drop test with `TRUTH` at `TIMES`, Gaussian noise of `SIGMA`; x in cm, theta in deg."""
+    scenario = load_scenario(DROP_TEST)
+    flight = simulate_case(scenario, build_case(scenario, TRUTH), saveat=TIMES)
+    trajectory = flight.trajectory
+    assert bool(np.all(np.asarray(trajectory.valid)[: TIMES.size]))
+    rng = np.random.default_rng(seed)
+    noisy = {
+        name: np.asarray(getattr(trajectory, name))[: TIMES.size]
+        + rng.normal(0.0, SIGMA[name], TIMES.size)
+        for name in SIGMA
+    }
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["t [s]", "x [cm]", "z [m]", "theta [deg]"])
+        for i, t in enumerate(TIMES):
+            x, z, theta = (noisy[n][i] for n in SIGMA)
+            writer.writerow([repr(float(v)) for v in (t, 100.0 * x, z, np.degrees(theta))])
+    return path
+
+
+@pytest.fixture(scope="module")
+def calibrated(tmp_path_factory):
+    """One calibrate run of CD0 and CM_alpha on the synthetic track (the fit compiles)."""
+    folder = tmp_path_factory.mktemp("calibrate")
+    track = _synthetic_track(folder / "track.csv")
+    out = folder / "out"
+    code = main(
+        ["calibrate", str(DROP_TEST), str(track), "--fit", ",".join(TRUTH), "--sigma",
+         "x=2cm,z=2cm,theta=1deg", "--out", str(out)]
+    )  # fmt: skip
+    return code, out
+
+
+def test_fit_recovers_the_truth_and_writes_every_file(calibrated):
+    code, out = calibrated
+    assert code == 0
+    data = json.loads((out / "calibration.json").read_text())
+    assert data["converged"]
+    assert data["units"] == {"body.aero.CD0": "", "body.aero.CM_alpha": "1/rad"}
+    for key, truth in TRUTH.items():
+        entry = data["parameters"][key]
+        assert abs(entry["value"] - truth) < 4.0 * entry["std"], (key, entry)  # 4 sigma: 6e-5
+        assert entry["initial"] == parameters(load_scenario(DROP_TEST))[key]
+    assert 0.5 < data["chi2_per_dof"] < 1.6  # 105 - 2 degrees of freedom: 1 +- 0.14
+    for name in ("calibration_fit.png", "calibration_residuals.png"):
+        assert (out / name).read_bytes()[:4] == b"\x89PNG"
+    with open(out / "residuals.csv") as f:
+        rows = [row for row in csv.reader(f) if not row[0].startswith("#")]
+    assert rows[0][:2] == ["t [s]", "column"] and len(rows) == 1 + 3 * TIMES.size
+    with open(out / "convergence.csv") as f:
+        assert len(list(csv.DictReader(f))) >= data["iterations"]
+
+
+def test_calibration_json_round_trip(calibrated):
+    _, out = calibrated
+    data = json.loads((out / "calibration.json").read_text())
+    fit = load_calibration(out / "calibration.json")
+    assert fit.keys == tuple(TRUTH)
+    np.testing.assert_array_equal(fit.values, [data["parameters"][k]["value"] for k in TRUTH])
+    np.testing.assert_array_equal(fit.covariance, data["covariance"])
+    std = [data["parameters"][k]["std"] for k in TRUTH]
+    np.testing.assert_allclose(np.sqrt(np.diag(fit.covariance)), std, rtol=1e-12)
+
+
+def test_calibrated_toml_holds_the_fitted_values(calibrated):
+    _, out = calibrated
+    fit = load_calibration(out / "calibration.json")
+    nominal = parameters(load_scenario(out / "calibrated.toml"))
+    for key, value in zip(fit.keys, fit.values, strict=True):
+        assert nominal[key] == pytest.approx(value, rel=1e-15)
+    text = (out / "calibrated.toml").read_text()
+    assert "# zero-lift drag coefficient, referred to S" in text  # the user's comments stay
+
+
+GOOD = "t [s],x [m]\n0,0\n0.1,1.2\n0.2,2.4\n0.3,3.5\n"
+
+
+@pytest.mark.parametrize(
+    ("track", "arguments", "needles"),
+    [
+        ("t [s],x [m]\n0,0\n0.2,1\n0.1,2\n", [], ["line 4, column 1 (t)"]),
+        ("t [s],x [m]\n0,0\n0.1,nan\n0.2,2\n", [], ["line 3, column 2 (x)", "finite"]),
+        ("t [s],x [parsec^2]\n0,0\n0.1,1\n", [], ["line 1, column 2", "unit of length"]),
+        ("t [s],x [m],v [m]\n0,0,0\n0.1,1,0\n", [], ["line 1, column 3", "unknown column 'v'"]),
+        ("t [s],x [m]\n0,0\n0.1,1\n", ["--fit", "body.aero.CD0,track.t0"],
+         ["2 rows x 1 column(s)", "2 observations for 2 fitted keys"]),
+        (GOOD, ["--fit", "body.aero.CD1"], ["--fit", "'body.aero.CD1'", "did you mean"]),
+        (GOOD, ["--fit", "body.aero.CD0,body.aero.CD0"], ["more than once"]),
+        (GOOD, ["--sigma", "theta=1deg"], ["--sigma theta", "no theta column"]),
+        (GOOD, ["--sigma", "x=5kg"], ["--sigma x"]),
+        (GOOD, ["--sigma", "x=-1cm"], ["must be positive"]),
+        (GOOD, ["--sigma", "x"], ["COLUMN=VALUE"]),
+        (GOOD, ["--starts", "0"], ["--starts 0"]),
+        (GOOD, ["--chains", "0"], ["--chains 0"]),
+        (GOOD, ["--loss", "l1"], ["--loss"]),
+    ],
+)  # fmt: skip
+def test_bad_track_or_option_exits_2_naming_it(tmp_path, capsys, track, arguments, needles):
+    path = tmp_path / "track.csv"
+    path.write_text(track)
+    arguments = arguments if "--fit" in arguments else ["--fit", "body.aero.CD0", *arguments]
+    code = main(["calibrate", str(DROP_TEST), str(path), *arguments, "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.startswith("error:")]
+    assert code == 2 and len(lines) == 1, err
+    for needle in needles:
+        assert needle in lines[0]
+    assert not (tmp_path / "o" / "calibration.json").exists()
