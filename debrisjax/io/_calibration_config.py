@@ -20,13 +20,9 @@ import pathlib
 import numpy as np
 
 from .._config_error import ConfigError
+from ..calibration import T0
 from ..distributions import AbstractDistribution, Dispersion, Empirical, MultivariateNormal
-from ._calibration_files import (
-    POSTERIOR_FILE,
-    TIME_OFFSET_KEY,
-    load_calibration,
-    read_posterior_draws,
-)
+from ._calibration_files import POSTERIOR_FILE, load_calibration, read_posterior_draws
 from ._schema import Reader
 
 USES = ("covariance", "posterior")
@@ -49,12 +45,11 @@ def read_calibration(reader: Reader, data) -> FittedDispersion:
     path = reader.file(table, "calibration", "file")
     use = reader.choice(table, "calibration", "use", USES, "covariance")
     fit = load_calibration(path)
-    if TIME_OFFSET_KEY in fit.keys:
-        fit = fit.without(TIME_OFFSET_KEY)
+    if T0 in fit.keys:
+        fit = fit.without(T0)
     if not fit.keys:
         raise ConfigError(
-            f"calibration.file = {str(path)!r}: fits no scenario parameter (only "
-            f"{TIME_OFFSET_KEY})",
+            f"calibration.file = {str(path)!r}: fits no scenario parameter (only {T0})",
             key="calibration.file",
         )
     resolved = {

@@ -12,14 +12,11 @@ import pathlib
 import numpy as np
 
 from .._config_error import ConfigError
-from ..calibration import TRACK_COLUMNS
+from ..calibration import T0, TRACK_COLUMNS
 from ._files import read_text
 from ._writers import atomic_open, atomic_write, write_json
 
-CALIBRATION_FILE = "calibration.json"
 POSTERIOR_FILE = "posterior.parquet"
-TIME_OFFSET_KEY = "track.t0"
-"""The fit key of the track clock's release time [s]: not a scenario parameter."""
 
 
 def write_calibration_json(path, calibration, units: dict[str, str], **context) -> pathlib.Path:
@@ -39,7 +36,7 @@ def write_calibration_json(path, calibration, units: dict[str, str], **context) 
 
 
 def _unit_of(key: str, units: dict[str, str]) -> str:
-    return "s" if key == TIME_OFFSET_KEY else units.get(key, "")
+    return "s" if key == T0 else units.get(key, "")
 
 
 @dataclasses.dataclass(frozen=True)
