@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import debrisjax as dj
+from debrisjax.calibration import T0
 from debrisjax.cli import main
 from debrisjax.io import load_calibration, load_scenario
 from debrisjax.scenario import build_case, parameters, simulate_case
@@ -42,12 +43,12 @@ def _synthetic_track(path, seed: int = 0):
 
 @pytest.fixture(scope="module")
 def calibrated(tmp_path_factory):
-    """One calibrate run of CD0 and CM_alpha on the synthetic track (the fit compiles)."""
+    """One calibrate run of CD0, CM_alpha and track.t0 on the synthetic track."""
     folder = tmp_path_factory.mktemp("calibrate")
     track = _synthetic_track(folder / "track.csv")
     out = folder / "out"
     code = main(
-        ["calibrate", str(DROP_TEST), str(track), "--fit", ",".join(TRUTH), "--sigma",
+        ["calibrate", str(DROP_TEST), str(track), "--fit", ",".join([*TRUTH, T0]), "--sigma",
          "x=2cm,z=2cm,theta=1deg", "--out", str(out)]
     )  # fmt: skip
     return code, out
@@ -58,12 +59,12 @@ def test_fit_recovers_the_truth_and_writes_every_file(calibrated):
     assert code == 0
     data = json.loads((out / "calibration.json").read_text())
     assert data["converged"]
-    assert data["units"] == {"body.aero.CD0": "", "body.aero.CM_alpha": "1/rad"}
-    for key, truth in TRUTH.items():
+    assert data["units"] == {"body.aero.CD0": "", "body.aero.CM_alpha": "1/rad", T0: "s"}
+    for key, truth in {**TRUTH, T0: 0.0}.items():
         entry = data["parameters"][key]
         assert abs(entry["value"] - truth) < 4.0 * entry["std"], (key, entry)  # 4 sigma: 6e-5
-        assert entry["initial"] == parameters(load_scenario(DROP_TEST))[key]
-    assert 0.5 < data["chi2_per_dof"] < 1.6  # 105 - 2 degrees of freedom: 1 +- 0.14
+        assert entry["initial"] == parameters(load_scenario(DROP_TEST)).get(key, 0.0)
+    assert 0.5 < data["chi2_per_dof"] < 1.6  # 105 - 3 degrees of freedom: 1 +- 0.14
     for name in ("calibration_fit.png", "calibration_residuals.png"):
         assert (out / name).read_bytes()[:4] == b"\x89PNG"
     with open(out / "residuals.csv") as f:
@@ -77,18 +78,36 @@ def test_calibration_json_round_trip(calibrated):
     _, out = calibrated
     data = json.loads((out / "calibration.json").read_text())
     fit = load_calibration(out / "calibration.json")
-    assert fit.keys == tuple(TRUTH)
-    np.testing.assert_array_equal(fit.values, [data["parameters"][k]["value"] for k in TRUTH])
+    keys = (*TRUTH, T0)
+    assert fit.keys == keys
+    np.testing.assert_array_equal(fit.values, [data["parameters"][k]["value"] for k in keys])
     np.testing.assert_array_equal(fit.covariance, data["covariance"])
-    std = [data["parameters"][k]["std"] for k in TRUTH]
+    std = [data["parameters"][k]["std"] for k in keys]
     np.testing.assert_allclose(np.sqrt(np.diag(fit.covariance)), std, rtol=1e-12)
+
+
+def test_footprint_of_the_calibration(calibrated, tmp_path, capsys):
+    """`footprint --calibration` of the fit: CD0 and CM_alpha drawn around the fitted values
+    (track.t0 is no scenario parameter: left out)."""
+    _, out = calibrated
+    fit = load_calibration(out / "calibration.json")
+    code = main(
+        ["footprint", str(DROP_TEST), "--samples", "64", "--chunk", "64", "--out",
+         str(tmp_path), "--calibration", str(out / "calibration.json"), "--no-plots"]
+    )  # fmt: skip
+    assert code == 0, capsys.readouterr().err
+    table = dj.io.read_samples(tmp_path).to_pydict()
+    assert T0 not in table
+    for i, key in enumerate(fit.keys[:2]):  # 64 draws: means within 4.5 standard errors
+        std = np.sqrt(fit.covariance[i, i])
+        assert abs(np.mean(table[key]) - fit.values[i]) < 4.5 * std / 8.0
 
 
 def test_calibrated_toml_holds_the_fitted_values(calibrated):
     _, out = calibrated
     fit = load_calibration(out / "calibration.json")
     nominal = parameters(load_scenario(out / "calibrated.toml"))
-    for key, value in zip(fit.keys, fit.values, strict=True):
+    for key, value in zip(fit.keys[:2], fit.values[:2], strict=True):
         assert nominal[key] == pytest.approx(value, rel=1e-15)
     text = (out / "calibrated.toml").read_text()
     assert "# zero-lift drag coefficient, referred to S" in text  # the user's comments stay
