@@ -11,7 +11,13 @@ import pytest
 
 import debrisjax as dj
 from debrisjax.cli import main
-from debrisjax.io import ConfigError, load_calibration, load_scenario, write_posterior_parquet
+from debrisjax.io import (
+    ConfigError,
+    load_calibration,
+    load_scenario,
+    scenario_from_dict,
+    write_posterior_parquet,
+)
 from debrisjax.scenario import parameters
 
 DROP_TEST = dj.io.default_config_path().with_name("drop_test.toml")
@@ -74,8 +80,19 @@ def test_fitted_keys_take_their_fitted_values_and_covariance(tmp_path):
     assert abs(speed.mean() - 12.0) < 4.5 * 0.5 / np.sqrt(n)
     assert abs(np.corrcoef(speed, fitted[:, 0])[0, 1]) < 4.5 / np.sqrt(n)  # independent
     recorded = scenario.resolved["calibration"]
-    assert recorded["keys"] == list(KEYS[:2]) and recorded["use"] == "covariance"
-    np.testing.assert_allclose(recorded["covariance"], target, rtol=1e-15)
+    assert recorded["file"] == str(tmp_path / "fit" / "calibration.json")
+    assert recorded["use"] == "covariance" and len(recorded["sha256"]) == 64
+
+
+def test_resolved_config_is_a_valid_config_and_pins_the_file(tmp_path):
+    path = _calibration_json(tmp_path / "fit")
+    scenario = load_scenario(_config(tmp_path, CALIBRATION, SPEED))
+    again = scenario_from_dict(json.loads(json.dumps(scenario.resolved)), tmp_path)
+    assert again.resolved == scenario.resolved
+    np.testing.assert_array_equal(again.dispersion.covariance(), scenario.dispersion.covariance())
+    path.write_text(path.read_text().replace("0.55", "0.56"))
+    with pytest.raises(ConfigError, match="calibration.sha256.*has changed"):
+        scenario_from_dict(scenario.resolved, tmp_path)
 
 
 def test_footprint_cli_with_calibration_records_the_file(tmp_path, capsys):
@@ -111,7 +128,6 @@ def test_posterior_draws_are_resampled(tmp_path):
     draws = scenario.dispersion.stacked_samples(jax.random.split(jax.random.key(0), 300))
     drawn = {(float(a), float(b)) for a, b in zip(*(draws[k] for k in KEYS[:2]), strict=True)}
     assert drawn == {tuple(row[:2]) for row in rows.tolist()}
-    assert scenario.resolved["calibration"]["posterior_draws"] == 3
 
 
 def test_calibration_json_is_validated(tmp_path):

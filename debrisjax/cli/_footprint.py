@@ -88,10 +88,7 @@ def _run(args) -> int:
     print(f"{scenario.name}: {summary['samples']} samples (seed {summary['seed']})")
     if "calibration" in scenario.resolved:
         calibration = scenario.resolved["calibration"]
-        print(
-            f"  calibrated by {calibration['file']} ({calibration['use']}): "
-            f"{', '.join(calibration['keys'])}"
-        )
+        print(f"  calibrated by {calibration['file']} (use = {calibration['use']})")
     print(
         f"  computed {summary['computed']} in {summary['elapsed_s']:.1f} s "
         f"({summary['samples_per_s']:.0f} samples/s, {summary['execution']}){resumed}"

@@ -31,7 +31,8 @@ USES = ("covariance", "posterior")
 @dataclasses.dataclass(frozen=True)
 class FittedDispersion:
     """The fitted `values` {key: SI} of a calibration and the `distribution` of its keys
-    (in `values` order); `resolved` is what the run records ([calibration] resolved)."""
+    (in `values` order); `resolved` is the [calibration] table resolved: the absolute file
+    path, use, and the file's SHA-256 (so a run's identity changes with the file)."""
 
     values: dict[str, float]
     distribution: AbstractDistribution
@@ -40,10 +41,18 @@ class FittedDispersion:
 
 def read_calibration(reader: Reader, data) -> FittedDispersion:
     """[calibration] -> its `FittedDispersion`; the file's path relative to the config's
-    folder. Raises `ConfigError` naming the key for a bad table, file or covariance."""
-    table = reader.table(data, "calibration", ("file", "use"), required=("file",))
+    folder; `sha256`, when given (as the resolved table records it), must be the file's.
+    Raises `ConfigError` naming the key for a bad table, file or covariance."""
+    table = reader.table(data, "calibration", ("file", "use", "sha256"), required=("file",))
     path = reader.file(table, "calibration", "file")
     use = reader.choice(table, "calibration", "use", USES, "covariance")
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    if reader.string(table, "calibration", "sha256", digest) != digest:
+        raise ConfigError(
+            f"calibration.sha256 = {table['sha256']!r}: {str(path)!r} has changed since (its "
+            f"SHA-256 is now {digest!r})",
+            key="calibration.sha256",
+        )
     fit = load_calibration(path)
     if T0 in fit.keys:
         fit = fit.without(T0)
@@ -52,23 +61,12 @@ def read_calibration(reader: Reader, data) -> FittedDispersion:
             f"calibration.file = {str(path)!r}: fits no scenario parameter (only {T0})",
             key="calibration.file",
         )
-    resolved = {
-        "file": str(path),
-        "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
-        "use": use,
-        "keys": list(fit.keys),
-        "values": fit.values.tolist(),
-    }
     if use == "covariance":
         distribution = _normal(fit.values, fit.covariance, path)
-        resolved["covariance"] = fit.covariance.tolist()
     else:
-        draws_path = path.parent / POSTERIOR_FILE
-        distribution = Empirical(read_posterior_draws(draws_path, fit.keys))
-        resolved["posterior_file"] = str(draws_path)
-        resolved["posterior_draws"] = int(distribution.samples.shape[0])
+        distribution = Empirical(read_posterior_draws(path.parent / POSTERIOR_FILE, fit.keys))
     values = dict(zip(fit.keys, fit.values.tolist(), strict=True))
-    return FittedDispersion(values, distribution, resolved)
+    return FittedDispersion(values, distribution, {"file": str(path), "use": use, "sha256": digest})
 
 
 def _normal(mean: np.ndarray, covariance: np.ndarray, path: pathlib.Path) -> MultivariateNormal:
