@@ -113,6 +113,18 @@ def test_calibrated_toml_holds_the_fitted_values(calibrated):
     assert "# zero-lift drag coefficient, referred to S" in text  # the user's comments stay
 
 
+@pytest.mark.slow  # a second fit: 17-30 s
+def test_a_fit_that_does_not_converge_exits_1(calibrated, tmp_path, capsys):
+    track = _synthetic_track(tmp_path / "track.csv")
+    code = main(
+        ["calibrate", str(DROP_TEST), str(track), "--fit", ",".join(TRUTH), "--max-iterations",
+         "1", "--out", str(tmp_path / "out"), "--no-plots"]
+    )  # fmt: skip
+    assert code == 1
+    assert "did not converge" in capsys.readouterr().err
+    assert not json.loads((tmp_path / "out" / "calibration.json").read_text())["converged"]
+
+
 GOOD = "t [s],x [m]\n0,0\n0.1,1.2\n0.2,2.4\n0.3,3.5\n"
 
 
