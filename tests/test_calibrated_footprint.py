@@ -3,10 +3,11 @@ fitted keys at their fitted values and disperses them by the fitted covariance o
 posterior draws, the other keys as [dispersion] says."""
 
 import json
-import types
 
 import jax
 import numpy as np
+import pyarrow as pa
+import pyarrow.parquet as pq
 import pytest
 
 import debrisjax as dj
@@ -16,7 +17,6 @@ from debrisjax.io import (
     load_calibration,
     load_scenario,
     scenario_from_dict,
-    write_posterior_parquet,
 )
 from debrisjax.scenario import parameters
 
@@ -117,12 +117,8 @@ def test_posterior_draws_are_resampled(tmp_path):
     _calibration_json(fit)
     rows = np.array([[0.5, -0.6, 0.0], [0.6, -0.7, 0.01], [0.52, -0.5, 0.02]])
     columns = {"chain": np.zeros(3, int), "draw": np.arange(3)}
-    posterior = types.SimpleNamespace(
-        as_columns=lambda: {**columns, **dict(zip(KEYS, rows.T, strict=True))},
-        rhat=dict.fromkeys(KEYS, 1.0),
-        ess=dict.fromkeys(KEYS, 3.0),
-    )
-    write_posterior_parquet(fit / "posterior.parquet", posterior, {})
+    columns |= dict(zip(KEYS, rows.T, strict=True))
+    pq.write_table(pa.table(columns), fit / "posterior.parquet")  # as calibrate writes it
     table = CALIBRATION + 'use = "posterior"\n'
     scenario = load_scenario(_config(tmp_path, table))
     draws = scenario.dispersion.stacked_samples(jax.random.split(jax.random.key(0), 300))

@@ -269,8 +269,6 @@ def _print_summary(scenario, calibration, t0_key: str) -> None:
 
 
 def _posterior(args, scenario, track, calibration) -> pathlib.Path:
-    import numpy as np
-
     from debrisjax.calibration import posterior
     from debrisjax.io import write_posterior_parquet
 
@@ -282,11 +280,15 @@ def _posterior(args, scenario, track, calibration) -> pathlib.Path:
         num_chains=args.chains,
         seed=args.seed,
     )
-    print(f"  posterior: {args.chains} chains x {args.posterior} draws (NUTS)")
+    print(
+        f"  posterior: {args.chains} chains x {args.posterior} draws (NUTS, {draws.num_warmup} "
+        f"warm-up steps), {draws.divergences} divergences, acceptance {draws.acceptance_rate:.2f}"
+    )
     for key in calibration.keys:
-        samples = np.asarray(draws.samples[key])
         print(
-            f"    {key}: mean {samples.mean():.6g}, std {samples.std():.3g}; "
-            f"R-hat {float(draws.rhat[key]):.4f}, ESS {float(draws.ess[key]):.0f}"
+            f"    {key}: mean {draws.mean[key]:.6g}, std {draws.std[key]:.3g}; "
+            f"R-hat {draws.rhat[key]:.4f}, ESS {draws.ess[key]:.0f}; prior {draws.priors[key]}"
         )
+    for warning in draws.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
     return write_posterior_parquet(args.out / "posterior.parquet", draws, scenario.units)

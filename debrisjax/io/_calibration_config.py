@@ -32,7 +32,7 @@ USES = ("covariance", "posterior")
 class FittedDispersion:
     """The fitted `values` {key: SI} of a calibration and the `distribution` of its keys
     (in `values` order); `resolved` is the [calibration] table resolved: the absolute file
-    path, use, and the file's SHA-256 (so a run's identity changes with the file)."""
+    path, use, and the SHA-256 of the files used (so a run's identity changes with them)."""
 
     values: dict[str, float]
     distribution: AbstractDistribution
@@ -41,16 +41,19 @@ class FittedDispersion:
 
 def read_calibration(reader: Reader, data) -> FittedDispersion:
     """[calibration] -> its `FittedDispersion`; the file's path relative to the config's
-    folder; `sha256`, when given (as the resolved table records it), must be the file's.
+    folder; `sha256`, when given (as the resolved table records it), must be that of the file
+    (followed by the posterior draws' file with `use = "posterior"`).
     Raises `ConfigError` naming the key for a bad table, file or covariance."""
     table = reader.table(data, "calibration", ("file", "use", "sha256"), required=("file",))
     path = reader.file(table, "calibration", "file")
     use = reader.choice(table, "calibration", "use", USES, "covariance")
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+    draws_path = path.parent / POSTERIOR_FILE
+    used = (path, draws_path) if use == "posterior" and draws_path.is_file() else (path,)
+    digest = hashlib.sha256(b"".join(p.read_bytes() for p in used)).hexdigest()
     if reader.string(table, "calibration", "sha256", digest) != digest:
         raise ConfigError(
-            f"calibration.sha256 = {table['sha256']!r}: {str(path)!r} has changed since (its "
-            f"SHA-256 is now {digest!r})",
+            f"calibration.sha256 = {table['sha256']!r}: {' or '.join(map(str, used))} has "
+            f"changed since (the SHA-256 is now {digest!r})",
             key="calibration.sha256",
         )
     fit = load_calibration(path)
@@ -64,7 +67,7 @@ def read_calibration(reader: Reader, data) -> FittedDispersion:
     if use == "covariance":
         distribution = _normal(fit.values, fit.covariance, path)
     else:
-        distribution = Empirical(read_posterior_draws(path.parent / POSTERIOR_FILE, fit.keys))
+        distribution = Empirical(read_posterior_draws(draws_path, fit.keys))
     values = dict(zip(fit.keys, fit.values.tolist(), strict=True))
     return FittedDispersion(values, distribution, {"file": str(path), "use": use, "sha256": digest})
 

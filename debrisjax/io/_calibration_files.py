@@ -161,21 +161,31 @@ def _flat_record(record: dict, prefix: str = ""):
 
 
 def write_posterior_parquet(path, posterior, units: dict[str, str]) -> pathlib.Path:
-    """Write `posterior.as_columns()` (chain, draw and one column per key, SI) as Parquet, the
-    file's metadata `debrisjax.posterior` holding JSON {keys, units, rhat, ess}."""
+    """Write `posterior.as_columns()` (chain, draw and one column per key, SI) of a
+    `debrisjax.calibration.Posterior` as Parquet, the file's metadata `debrisjax.posterior`
+    holding JSON {keys, units, mean, std, rhat, ess, divergences, acceptance_rate, priors,
+    num_warmup, warnings}."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    columns = {name: np.asarray(values) for name, values in posterior.as_columns().items()}
-    keys = [name for name in columns if name not in ("chain", "draw")]
+    keys = list(posterior.keys)
+    per_key = lambda values: {key: float(values[key]) for key in keys}  # noqa: E731
     meta = {
         "keys": keys,
         "units": {key: _unit_of(key, units) for key in keys},
-        "rhat": {key: float(posterior.rhat[key]) for key in keys},
-        "ess": {key: float(posterior.ess[key]) for key in keys},
+        "mean": per_key(posterior.mean),
+        "std": per_key(posterior.std),
+        "rhat": per_key(posterior.rhat),
+        "ess": per_key(posterior.ess),
+        "divergences": int(posterior.divergences),
+        "acceptance_rate": float(posterior.acceptance_rate),
+        "priors": {key: list(prior) for key, prior in dict(posterior.priors).items()},
+        "num_warmup": int(posterior.num_warmup),
+        "warnings": list(posterior.warnings),
     }
+    columns = {name: np.asarray(values) for name, values in posterior.as_columns().items()}
     table = pa.table(columns).replace_schema_metadata(
-        {"debrisjax.posterior": json.dumps(meta, allow_nan=True)}
+        {"debrisjax.posterior": json.dumps(meta, allow_nan=True, default=str)}
     )
     with atomic_open(path, "wb") as f:
         pq.write_table(table, f)
