@@ -16,66 +16,79 @@ from .._config_error import ConfigError
 from ._units import DIMENSIONS, parse_quantity
 from ._writers import atomic_write
 
-_TABLE = re.compile(r"^\s*\[([^\[\]]+)\]\s*(?:#.*)?$")
-_KEY = re.compile(
-    r"""^(\s*)((?:[A-Za-z0-9_-]+|"[^"]*"|'[^']*')(?:\s*\.\s*(?:[A-Za-z0-9_-]+|"[^"]*"|'[^']*'))*)\s*=\s*(.*)$"""
-)  # noqa: E501
+_NAME = r"""[A-Za-z0-9_-]+|"[^"]*"|'[^']*'"""
+"""One part of a dotted TOML key: bare, or quoted."""
+_PART = re.compile(_NAME)
+_TABLE = re.compile(rf"^\s*(\[\[?)\s*((?:{_NAME})(?:\s*\.\s*(?:{_NAME}))*)\s*\]\]?\s*(?:#.*)?$")
+"""A table header [name] or array-of-tables header [[name]]."""
+_KEY = re.compile(rf"^(\s*)((?:{_NAME})(?:\s*\.\s*(?:{_NAME}))*)\s*=\s*(.*)$")
+"""A `key = value` line: indentation, key, value and the rest of the line."""
 _SCALAR = re.compile(r"""^("(?:[^"\\]|\\.)*"|'[^']*'|[^\s#\[{"']+)(\s*(?:#.*)?)$""")
 """A one-line scalar value (a string or a bare number) and the rest of its line."""
-_PART = re.compile(r""""[^"]*"|'[^']*'|[^.\s]+""")
-"""One part of a dotted key: quoted, or bare."""
 _DIMENSION_OF_UNIT = {dim.si: name for name, dim in DIMENSIONS.items()}
 
 
 def calibrated_text(text: str, values: dict[str, float], units: dict[str, str]) -> str:
     """The TOML `text` with each `values` {key path: SI value} in place, in `units`
     {key path: SI unit}. Raises `ConfigError` for a key whose value is not a one-line
-    scalar (an inline table or array spanning it)."""
+    scalar (e.g. inside an inline table) or that the edited text does not hold."""
     lines = text.splitlines()
-    table, last_line, found = "", {"": -1}, set()
+    table, found = "", set()
+    last = {"": (-1, "")}  # table path -> (last line defining something in it, its table)
     for number, line in enumerate(lines):
         header = _TABLE.match(line)
-        if header:
-            table = _dotted(header.group(1))
-            last_line[table] = number
+        if header:  # keys of an array of tables are no parameters: "[[" marks its name
+            table = ("" if header.group(1) == "[" else "[[") + _dotted(header.group(2))
+            last[table] = (number, table)
             continue
         assignment = _KEY.match(line)
         if not assignment:
             continue
-        last_line[table] = number
         key = ".".join(filter(None, (table, _dotted(assignment.group(2)))))
+        parts = key.split(".")
+        for end in range(len(table.split(".")) if table else 0, len(parts)):
+            last[".".join(parts[:end])] = (number, table)
         if key in values:
-            scalar = _SCALAR.match(assignment.group(3))
-            if scalar is None:
-                raise ConfigError(
-                    f"calibrated.toml: {key} is not a one-line number or string in the config; "
-                    "write it as `name = value` in its table to have its fitted value put in",
-                    key=key,
-                )
-            new = _literal(values[key], units.get(key, ""))
-            rest = scalar.group(2)
-            if rest.lstrip():  # keep the comment's column where the new value leaves room
-                gap = max(1, len(scalar.group(1)) + len(rest) - len(rest.lstrip()) - len(new))
-                rest = " " * gap + rest.lstrip()
-            lines[number] = f"{assignment.group(1)}{assignment.group(2)} = {new}{rest}"
+            lines[number] = _replaced(assignment, values[key], units.get(key, ""), key)
             found.add(key)
-    added: dict[str, list[str]] = {}
+    added: dict[int, list[str]] = {}
+    appended: dict[str, list[str]] = {}
     for key in values:
-        if key not in found:
-            parent, name = key.rsplit(".", 1)
-            added.setdefault(parent, []).append(
-                f"{name} = {_literal(values[key], units.get(key, ''))}  # fitted by debrisjax "
-                "calibrate"
+        if key in found:
+            continue
+        parent, name = key.rsplit(".", 1)
+        literal = f"{_literal(values[key], units.get(key, ''))}  # fitted by debrisjax calibrate"
+        if parent in last:  # after the last line of the parent, relative to that line's table
+            number, where = last[parent]
+            added.setdefault(number, []).append(
+                f"{key.removeprefix(where).lstrip('.')} = {literal}"
             )
-    for parent in sorted(added, key=lambda p: -last_line.get(p, len(lines))):
-        if parent in last_line:
-            lines[last_line[parent] + 1 : last_line[parent] + 1] = added[parent]
-    new_tables = [p for p in added if p not in last_line]
-    for parent in new_tables:
-        lines += ["", f"[{parent}]", *added[parent]]
+        else:
+            appended.setdefault(parent, []).append(f"{name} = {literal}")
+    for number in sorted(added, reverse=True):
+        lines[number + 1 : number + 1] = added[number]
+    for parent, new in appended.items():
+        lines += ["", f"[{parent}]", *new]
     out = "\n".join(lines) + "\n"
     _check(out, values, units)
     return out
+
+
+def _replaced(assignment: re.Match, value: float, unit: str, key: str) -> str:
+    """The `key = value` line of `assignment` with the new value, its comment kept (at its
+    column where the new value leaves room)."""
+    scalar = _SCALAR.match(assignment.group(3))
+    if scalar is None:
+        raise ConfigError(
+            f"calibrated.toml: {key} is not a one-line number or string in the config; write "
+            "it as `name = value` in its table to have its fitted value put in",
+            key=key,
+        )
+    new, rest = _literal(value, unit), scalar.group(2)
+    if rest.lstrip():
+        gap = max(1, len(scalar.group(1)) + len(rest) - len(rest.lstrip()) - len(new))
+        rest = " " * gap + rest.lstrip()
+    return f"{assignment.group(1)}{assignment.group(2)} = {new}{rest}"
 
 
 def _dotted(name: str) -> str:
@@ -93,7 +106,11 @@ def _check(text: str, values: dict[str, float], units: dict[str, str]) -> None:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"calibrated.toml: the edited config is not valid TOML ({exc})") from None
+        raise ConfigError(
+            f"calibrated.toml: cannot put {', '.join(values)} in the config's layout ({exc}); "
+            "write each as `name = value` in its own table",
+            key=next(iter(values)),
+        ) from None
     for key, value in values.items():
         node = data
         for part in key.split("."):
