@@ -267,6 +267,20 @@ CASES = [
     ("safety-population-environ", "safety-area",
      edit(SAFETY, (repr(str(EXAMPLES / "population_strip.csv")), '"/proc/self/environ"')), [],
      "population.strip"),
+    # [calibration] and `debrisjax calibrate`
+    ("calibration-number", "validate", "calibration = 5\n" + DEFAULT, [], "calibration"),
+    ("calibration-no-file", "validate", DEFAULT + '[calibration]\nuse = "covariance"\n', [],
+     "calibration.file"),
+    ("calibration-environ", "validate", DEFAULT + '[calibration]\nfile = "/proc/self/environ"\n',
+     [], "calibration.file"),
+    ("calibrate-track-missing", "calibrate", DEFAULT, ["nowhere.csv", "--fit", "body.aero.CD0"],
+     "nowhere.csv"),
+    ("calibrate-track-environ", "calibrate", DEFAULT,
+     ["/proc/self/environ", "--fit", "body.aero.CD0"], "/proc/self/environ"),
+    ("calibrate-track-folder", "calibrate", DEFAULT, [".", "--fit", "body.aero.CD0"],
+     "directory"),
+    ("calibrate-starts-word", "calibrate", DEFAULT, [".", "--fit", "x", "--starts", "many"],
+     "--starts"),
 ]  # fmt: skip
 
 

@@ -47,6 +47,7 @@ def read_calibration(reader: Reader, data) -> FittedDispersion:
     table = reader.table(data, "calibration", ("file", "use", "sha256"), required=("file",))
     path = reader.file(table, "calibration", "file")
     use = reader.choice(table, "calibration", "use", USES, "covariance")
+    fit = load_calibration(path)  # first: it reads regular files only
     draws_path = path.parent / POSTERIOR_FILE
     used = (path, draws_path) if use == "posterior" and draws_path.is_file() else (path,)
     digest = hashlib.sha256(b"".join(p.read_bytes() for p in used)).hexdigest()
@@ -56,7 +57,6 @@ def read_calibration(reader: Reader, data) -> FittedDispersion:
             f"changed since (the SHA-256 is now {digest!r})",
             key="calibration.sha256",
         )
-    fit = load_calibration(path)
     if T0 in fit.keys:
         fit = fit.without(T0)
     if not fit.keys:

@@ -23,6 +23,8 @@ from ._unit_csv import _HEADER
 
 _DIMENSIONS = {"t": "time", "x": "length", "z": "length", "theta": "angle"}
 """Used column -> its dimension (a `sigma_<name>` column has the dimension of `name`)."""
+MAX_NAME_CHARS = 40
+"""Longest column name quoted in an error (messages quote no other file contents)."""
 _UNIT_EXAMPLES = {"time": "s, ms", "length": "m, cm, ft", "angle": "deg, rad"}
 KNOWN_COLUMNS = ("t", *TRACK_COLUMNS, *(f"sigma_{name}" for name in TRACK_COLUMNS))
 IGNORED_COLUMNS = tuple(name for name in TRAJECTORY_UNITS if name not in KNOWN_COLUMNS)
@@ -85,7 +87,7 @@ def _read_header(header: tuple[int, list[str]], where: str, key: str) -> dict:
     line, cells = header
     columns = {}
     for index, cell in enumerate(cells):
-        place = f"{where}: line {line}, column {index + 1} ({cell.strip()!r})"
+        place = f"{where}: line {line}, column {index + 1}"
         found = _HEADER.match(cell)
         if found is None:
             raise ConfigError(f"{place}: expected a header 'name' or 'name [unit]'", key=key)
@@ -93,19 +95,21 @@ def _read_header(header: tuple[int, list[str]], where: str, key: str) -> dict:
         if name in IGNORED_COLUMNS:
             continue
         if name not in KNOWN_COLUMNS:
+            shown = name if len(name) <= MAX_NAME_CHARS else f"{name[:MAX_NAME_CHARS]}..."
             raise ConfigError(
-                f"{place}: unknown column {name!r}; known: {', '.join(KNOWN_COLUMNS)} (and the "
+                f"{place}: unknown column {shown!r}; known: {', '.join(KNOWN_COLUMNS)} (and the "
                 f"ignored columns of a trajectory.csv: {', '.join(IGNORED_COLUMNS)})",
                 key=key,
             )
+        place = f"{place} ({name})"
         if name in columns:
-            raise ConfigError(f"{place}: column {name!r} given twice", key=key)
+            raise ConfigError(f"{place}: the column is given twice", key=key)
         dimension = _DIMENSIONS[name.removeprefix("sigma_")]
         try:
             scale = unit_scale(unit, dimension, cell) if unit else 1.0
         except ConfigError:
             raise ConfigError(
-                f"{place}: [{unit}] is not a unit of {dimension} (e.g. "
+                f"{place}: its unit is not a unit of {dimension} (e.g. "
                 f"{_UNIT_EXAMPLES[dimension]})",
                 key=key,
             ) from None
