@@ -6,6 +6,7 @@ import csv
 import json
 
 import numpy as np
+import pyarrow.parquet as pq
 import pytest
 
 import debrisjax as dj
@@ -113,8 +114,64 @@ def test_calibrated_toml_holds_the_fitted_values(calibrated):
     assert "# zero-lift drag coefficient, referred to S" in text  # the user's comments stay
 
 
+def test_posterior_parquet_round_trip(tmp_path):
+    """posterior.parquet holds the draws of a `Posterior` (chain-major rows) and its
+    diagnostics; the calibrated footprint reads the same draws back."""
+    from debrisjax.calibration import Posterior
+    from debrisjax.io import write_posterior_parquet
+    from debrisjax.io._calibration_files import read_posterior_draws
+
+    rng = np.random.default_rng(0)
+    samples = {key: rng.normal(size=(2, 5)) for key in (*TRUTH, T0)}
+    per_key = lambda value: dict.fromkeys(samples, value)  # noqa: E731
+    posterior = Posterior(
+        keys=tuple(samples),
+        samples=samples,
+        mean=per_key(0.0),
+        std=per_key(1.0),
+        rhat=per_key(1.01),
+        ess=per_key(9.0),
+        divergences=0,
+        acceptance_rate=0.8,
+        priors=per_key(("uniform", -1.0, 1.0)),
+        num_warmup=5,
+        mode="forward",
+        warnings=(),
+    )
+    path = write_posterior_parquet(tmp_path / "posterior.parquet", posterior, {T0: "ignored"})
+    table = pq.read_table(path)
+    assert table.column_names == ["chain", "draw", *samples]
+    meta = json.loads(table.schema.metadata[b"debrisjax.posterior"])
+    assert meta["rhat"] == per_key(1.01) and meta["units"][T0] == "s"
+    np.testing.assert_array_equal(table.column("chain").to_numpy(), np.repeat([0, 1], 5))
+    draws = read_posterior_draws(path, list(TRUTH))
+    expected = np.column_stack([samples[k].reshape(-1) for k in TRUTH])
+    np.testing.assert_array_equal(draws, expected)
+
+
+@pytest.mark.slow  # NUTS through the solver: about 2 minutes
+def test_posterior_end_to_end(tmp_path, capsys):
+    track = _synthetic_track(tmp_path / "track.csv")
+    out = tmp_path / "out"
+    code = main(
+        ["calibrate", str(DROP_TEST), str(track), "--fit", ",".join(TRUTH), "--sigma",
+         "x=2cm,z=2cm,theta=1deg", "--posterior", "30", "--chains", "2", "--out", str(out),
+         "--no-plots"]
+    )  # fmt: skip
+    assert code == 0
+    assert "R-hat" in capsys.readouterr().out
+    table = pq.read_table(out / "posterior.parquet")
+    assert table.num_rows == 60 and set(TRUTH) <= set(table.column_names)
+    config = tmp_path / "calibrated_footprint.toml"
+    config.write_text(
+        DROP_TEST.read_text() + '[calibration]\nfile = "out/calibration.json"\nuse = "posterior"\n'
+    )
+    draws = load_scenario(config).dispersion.distributions[-1].samples
+    np.testing.assert_array_equal(draws[:, 0], table.column("body.aero.CD0").to_numpy())
+
+
 @pytest.mark.slow  # a second fit: 17-30 s
-def test_a_fit_that_does_not_converge_exits_1(calibrated, tmp_path, capsys):
+def test_a_fit_that_does_not_converge_exits_1(tmp_path, capsys):
     track = _synthetic_track(tmp_path / "track.csv")
     code = main(
         ["calibrate", str(DROP_TEST), str(track), "--fit", ",".join(TRUTH), "--max-iterations",
