@@ -186,8 +186,10 @@ def _run(args) -> int:
         )
     paths = _write_results(args, scenario, track, calibration)
     _print_summary(scenario, calibration, T0)
-    if args.posterior:
+    if args.posterior and calibration.converged:
         paths.append(_posterior(args, scenario, track, calibration))
+    elif args.posterior:
+        print("  posterior: not drawn (the fit did not converge)")
     print("wrote:")
     for path in paths:
         print(f"  {path}")
