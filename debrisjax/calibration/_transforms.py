@@ -74,7 +74,7 @@ class Coordinates(eqx.Module):
             derivative.append(jax.grad(phi)(value))
         self.origin = jnp.asarray(origin, float)
         scales = np.array([key_scale(v) for v in start])
-        self.slope = jnp.asarray(scales, float) / jnp.asarray(derivative, float)
+        self.slope = jnp.asarray(scales, float) * jnp.asarray(derivative, float)
 
     def values(self, z):
         """p (k,) [SI] at z (k,)."""
