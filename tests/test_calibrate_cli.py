@@ -5,6 +5,7 @@ truth it was made from and writes every file (calibration.json read back equal).
 import csv
 import json
 
+import jax
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
@@ -149,15 +150,18 @@ def test_posterior_parquet_round_trip(tmp_path):
     np.testing.assert_array_equal(draws, expected)
 
 
-@pytest.mark.slow  # NUTS through the solver: about 2 minutes
+@pytest.mark.slow  # a fit and NUTS through the solver: about 40 s
 def test_posterior_end_to_end(tmp_path, capsys):
     track = _synthetic_track(tmp_path / "track.csv")
     out = tmp_path / "out"
-    code = main(
-        ["calibrate", str(DROP_TEST), str(track), "--fit", ",".join(TRUTH), "--sigma",
-         "x=2cm,z=2cm,theta=1deg", "--posterior", "30", "--chains", "2", "--out", str(out),
-         "--no-plots"]
-    )  # fmt: skip
+    # as the command runs (standard promotion): blackjax's warm-up schedule is an array of
+    # (int, bool) pairs, which the suite's strict promotion refuses
+    with jax.numpy_dtype_promotion("standard"):
+        code = main(
+            ["calibrate", str(DROP_TEST), str(track), "--fit", ",".join(TRUTH), "--sigma",
+             "x=2cm,z=2cm,theta=1deg", "--posterior", "30", "--chains", "2", "--out", str(out),
+             "--no-plots"]
+        )  # fmt: skip
     assert code == 0
     assert "R-hat" in capsys.readouterr().out
     table = pq.read_table(out / "posterior.parquet")
