@@ -11,35 +11,27 @@ import pyarrow.parquet as pq
 import pytest
 
 import debrisjax as dj
-from debrisjax.calibration import T0
+from debrisjax.calibration import T0, synthetic_track
 from debrisjax.cli import main
 from debrisjax.io import load_calibration, load_scenario
-from debrisjax.scenario import build_case, parameters, simulate_case
+from debrisjax.scenario import parameters
 
 DROP_TEST = dj.io.default_config_path().with_name("drop_test.toml")
 TRUTH = {"body.aero.CD0": 0.6, "body.aero.CM_alpha": -0.7}  # the config's: 0.5 and -0.5
 SIGMA = {"x": 0.02, "z": 0.02, "theta": np.radians(1.0)}
-TIMES = np.arange(0.0, 3.5, 0.1)  # the fall lasts about 3.7 s
+POINTS = 34  # at 10 Hz from 0.1 s to the last frame before the impact (3.45 s)
 
 
 def _synthetic_track(path, seed: int = 0):
-    """The drop test with `TRUTH` at `TIMES`, Gaussian noise of `SIGMA`; x in cm, theta in deg."""
-    scenario = load_scenario(DROP_TEST)
-    flight = simulate_case(scenario, build_case(scenario, TRUTH), saveat=TIMES)
-    trajectory = flight.trajectory
-    assert bool(np.all(np.asarray(trajectory.valid)[: TIMES.size]))
-    rng = np.random.default_rng(seed)
-    noisy = {
-        name: np.asarray(getattr(trajectory, name))[: TIMES.size]
-        + rng.normal(0.0, SIGMA[name], TIMES.size)
-        for name in SIGMA
-    }
+    """The drop test with `TRUTH` seen at 10 Hz with Gaussian noise of `SIGMA`
+    (`debrisjax.calibration.synthetic_track`), written with x in cm and theta in deg."""
+    track = synthetic_track(load_scenario(DROP_TEST), TRUTH, rate=10.0, noise=SIGMA, seed=seed)
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["t [s]", "x [cm]", "z [m]", "theta [deg]"])
-        for i, t in enumerate(TIMES):
-            x, z, theta = (noisy[n][i] for n in SIGMA)
-            writer.writerow([repr(float(v)) for v in (t, 100.0 * x, z, np.degrees(theta))])
+        x, z, theta = (track.values[name] for name in ("x", "z", "theta"))
+        for row in zip(track.t, 100.0 * x, z, np.degrees(theta), strict=True):
+            writer.writerow([repr(float(v)) for v in row])
     return path
 
 
@@ -66,12 +58,12 @@ def test_fit_recovers_the_truth_and_writes_every_file(calibrated):
         entry = data["parameters"][key]
         assert abs(entry["value"] - truth) < 4.0 * entry["std"], (key, entry)  # 4 sigma: 6e-5
         assert entry["initial"] == parameters(load_scenario(DROP_TEST)).get(key, 0.0)
-    assert 0.5 < data["chi2_per_dof"] < 1.6  # 105 - 3 degrees of freedom: 1 +- 0.14
+    assert 0.5 < data["chi2_per_dof"] < 1.6  # 102 - 3 degrees of freedom: 1 +- 0.14
     for name in ("calibration_fit.png", "calibration_residuals.png"):
         assert (out / name).read_bytes()[:4] == b"\x89PNG"
     with open(out / "residuals.csv") as f:
         rows = [row for row in csv.reader(f) if not row[0].startswith("#")]
-    assert rows[0][:2] == ["t [s]", "column"] and len(rows) == 1 + 3 * TIMES.size
+    assert rows[0][:2] == ["t [s]", "column"] and len(rows) == 1 + 3 * POINTS
     with open(out / "convergence.csv") as f:
         assert len(list(csv.DictReader(f))) >= data["iterations"]
 
