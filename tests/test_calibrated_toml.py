@@ -1,11 +1,12 @@
 """`calibrated.toml`: the config's own text with the fitted values in place (comments and
 layout kept), read back to the fitted values."""
 
+import json
 import tomllib
 
 import pytest
 
-from debrisjax.io import ConfigError, load_scenario
+from debrisjax.io import ConfigError, load_scenario, write_calibrated_toml
 from debrisjax.io._calibrated_toml import calibrated_text
 from debrisjax.scenario import parameters
 
@@ -67,3 +68,20 @@ def test_a_missing_table_is_appended():
         '[initial]\nspeed = "12 m/s"\n', {"wind.speed": 1.5}, {"wind.speed": "m/s"}
     )
     assert text.endswith('\n[wind]\nspeed = "1.5 m/s"  # fitted by debrisjax calibrate\n')
+
+
+def test_relative_files_are_named_absolutely(tmp_path):
+    (tmp_path / "config").mkdir()
+    (tmp_path / "config" / "wind.csv").write_text("altitude,speed\n0,1\n100,3\n")
+    text = CONFIG.replace(
+        "[atmosphere]", '[wind]\nprofile = "wind.csv"  # measured\n\n[atmosphere]'
+    )
+    config = tmp_path / "config" / "drop.toml"
+    config.write_text(text)
+    out = write_calibrated_toml(
+        tmp_path / "fit" / "calibrated.toml", config, {"body.aero.CD0": 0.7}, UNITS
+    )
+    written = out.read_text()
+    absolute = json.dumps(str(tmp_path / "config" / "wind.csv"))
+    assert f"profile = {absolute} # measured" in written.splitlines()
+    assert load_scenario(out).resolved["wind"] == load_scenario(config).resolved["wind"]
