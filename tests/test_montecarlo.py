@@ -128,7 +128,7 @@ def test_chunk_size_and_run_length_do_not_change_results(
     _assert_identical(_columns(tmp_path), reference[2], slice(samples))
 
 
-@pytest.mark.slow  # 120 s on a loaded 2-core machine (a local Dask cluster); chunked runs stay in the default suite
+@pytest.mark.slow  # 120 s on a loaded 2-core machine (Dask); chunked runs stay in the default suite
 def test_dask_workers_give_identical_results(config, reference, tmp_path):
     from dask.distributed import LocalCluster
 

@@ -143,7 +143,7 @@ def _simulate_cli(
     )
 
 
-@pytest.mark.slow  # 123 s on a loaded 2-core machine (three CLI runs); the cache's unit tests stay in the default suite
+@pytest.mark.slow  # 123 s on a loaded 2-core machine; the unit tests of the cache stay
 def test_simulate_outputs_are_identical_with_and_without_the_cache(tmp_path):
     """`debrisjax simulate` on the default example: without the cache, on a cold cache (the
     programs are exported) and on a warm one (they are loaded): every file byte-identical."""

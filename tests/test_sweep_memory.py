@@ -75,7 +75,7 @@ def test_sample_count_follows_the_fall(long_max_time):
     assert sample_count([scenario], [1999.95]) == 20001  # never past max_time
 
 
-@pytest.mark.slow  # 104 s on a loaded 2-core machine; chunked impacts equal single runs in the default suite
+@pytest.mark.slow  # 104 s on a loaded 2-core machine; chunked impacts stay in the default suite
 def test_all_trajectories_equal_single_runs(long_max_time, tmp_path):
     out = tmp_path / "out"
     argv = ["sweep", str(long_max_time), *SWEEP, "--values", "0.3,0.5,0.7", "--no-plots"]
