@@ -176,7 +176,8 @@ def posterior(
     start_key, chain_key = jax.random.split(key)
     w0 = jax.random.normal(start_key, (int(num_chains), len(keys)))
     run = sampler(scenario, keys, mode, int(num_warmup), int(num_samples))
-    w, divergent, acceptance = run(jax.random.split(chain_key, int(num_chains)), w0, setup)
+    with jax.numpy_dtype_promotion("standard"):  # blackjax's warm-up schedule mixes bool, int
+        w, divergent, acceptance = run(jax.random.split(chain_key, int(num_chains)), w0, setup)
     p = jax.vmap(jax.vmap(lambda v: coordinates.values(setup.whitening @ v)))(w)
     samples = {key: np.asarray(p[..., i]) for i, key in enumerate(keys)}
     return summary(keys, samples, divergent, acceptance, describe(keys, priors), num_warmup, mode)

@@ -61,7 +61,7 @@ class Coordinates(eqx.Module):
     def __init__(self, keys: Sequence[str], start, bounds=None):
         self.bounds = tuple(valid_bounds(key) for key in keys) if bounds is None else bounds
         start = np.asarray(start, float)
-        for key, value, (low, high) in zip(keys, start, self.bounds, strict=True):
+        for key, value, (low, high) in zip(keys, start.tolist(), self.bounds, strict=True):
             if not low < value < high:
                 raise ValueError(
                     f"{key} = {value!r} starts on or outside the bounds ({low:g}, {high:g}) "
