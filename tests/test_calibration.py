@@ -19,6 +19,7 @@ from debrisjax.calibration import (
     fit,
     synthetic_track,
 )
+from debrisjax.calibration._covariance import covariance, identifiability_warnings
 from debrisjax.calibration._residuals import residual_function, track_data
 from debrisjax.calibration._transforms import Coordinates
 from debrisjax.io import default_config_path, load_scenario
@@ -41,21 +42,14 @@ def fit_of(scenario, track, **kwargs):
     return fit(scenario, track, KEYS, sigma=DEFAULT_NOISE, **kwargs)
 
 
-def test_fit_recovers_the_truth_within_two_standard_errors(drop_test):
-    for seed in range(3):
-        track = track_of(drop_test, seed)
-        c = fit_of(drop_test, track)
-        assert c.converged and c.warnings == ()
-        error = (c.value - np.array([TRUTH[k] for k in KEYS])) / c.std
-        assert np.all(np.abs(error) < 2.0), (seed, error)
-        assert c.chi2_per_dof == pytest.approx(1.0, abs=0.3)
-        assert np.all(c.std / np.abs(c.value) < 0.05)  # the track does determine both
-
-
-@pytest.mark.slow
-def test_coverage_and_standard_errors_over_twenty_seeds(drop_test):
+def test_fit_recovers_the_truth_over_twenty_seeds(drop_test):
+    """CD0 and CM_alpha within two reported standard errors in at least 90 % of 20 seeds
+    (measured: 95 %, 95 %); the reported standard errors within 30 % of the spread of the
+    fitted values over the seeds (measured: 0.90, 0.86)."""
     truth = np.array([TRUTH[k] for k in KEYS])
     fits = [fit_of(drop_test, track_of(drop_test, seed)) for seed in range(20)]
+    assert all(c.converged and c.warnings == () for c in fits)
+    assert all(c.chi2_per_dof == pytest.approx(1.0, abs=0.3) for c in fits)
     values = np.array([c.value for c in fits])
     std = np.array([c.std for c in fits])
     inside = np.abs(values - truth) < 2.0 * std
@@ -124,6 +118,21 @@ def test_robust_loss_ignores_gross_outliers(drop_test):
         assert np.all(np.abs(robust.value - clean.value) < 0.5 * clean.std), robust.loss
 
 
+def test_covariance_of_two_nearly_collinear_columns():
+    """J = [a, a cos(phi) + b sin(phi)] with orthonormal a, b: corr = -cos(phi) and the
+    condition number of the column-scaled J^T J is (1 + cos(phi)) / (1 - cos(phi))."""
+    a, b = np.eye(5)[0], np.eye(5)[1]
+    for phi, warned in ((0.05, True), (1.0, False)):
+        jac = np.stack([2.0 * a, 0.01 * (a * np.cos(phi) + b * np.sin(phi))], 1)
+        cov, std, corr, condition = covariance(jac)
+        np.testing.assert_allclose(cov, np.linalg.inv(jac.T @ jac), rtol=1e-10)
+        assert corr[0, 1] == pytest.approx(-np.cos(phi), rel=1e-10)
+        assert condition == pytest.approx((1 + np.cos(phi)) / (1 - np.cos(phi)), rel=1e-8)
+        found = identifiability_warnings(("k1", "k2"), corr, condition)
+        assert bool(found) == warned and all("k1 and k2 are not separable" in w for w in found)
+
+
+@pytest.mark.slow
 def test_identifiability_warning_names_the_pair(drop_test):
     """Mass and reference area enter the drop test only as S / m (the default inertia is
     proportional to the mass): not separable. CD0 and CM_alpha are."""

@@ -127,24 +127,11 @@ def fit(
         common.update(estimated_sigma(table, estimated, len(keys), track.size))
         settings = Settings(coordinates, track_data(track, common), code, scale)
         best = run_start(prob, settings, best[0], start=len(points), **run)
-    z, state, _, iterations, converged = best
-    out, (jac, robust_jac), table = evaluate(prob, settings, state, track)
-    cov, std, corr, condition = covariance(robust_jac if loss != "linear" else jac)
-    r = table["normalised"]
-    warnings = [*notes, *fall_warnings(out, track)]
-    warnings += identifiability_warnings(keys, corr, condition)
+    _, state, _, iterations, converged = best
+    out, jacobians, table = evaluate(prob, settings, state, track)
+    cov, std, corr, condition = covariance(jacobians[0] if loss == "linear" else jacobians[1])
     converged = converged and int(out.status) == Status.IMPACT
-    if not converged:
-        warnings.append(f"the fit did not converge ({iterations} iterations)")
-    if estimated:
-        warnings.append(
-            f"sigma of {', '.join(estimated)} estimated from the residuals: chi2_per_dof is "
-            "about 1 by construction"
-        )
-    rms = {
-        c: float(np.sqrt(np.mean(table["residual"][table["column"] == c] ** 2)))
-        for c in track.columns
-    }
+    warnings = notes + fall_warnings(out, track) + identifiability_warnings(keys, corr, condition)
     return Calibration(
         keys=keys,
         initial=initial,
@@ -152,12 +139,15 @@ def fit(
         std=std,
         covariance=cov,
         correlation=corr,
-        residual_rms=rms,
-        chi2_per_dof=float(np.sum(r**2) / (r.size - len(keys))),
+        condition_number=condition,
+        residual_rms={
+            c: float(np.sqrt(np.mean(table["residual"][table["column"] == c] ** 2)))
+            for c in track.columns
+        },
+        chi2_per_dof=float(np.sum(table["normalised"] ** 2) / (table["t"].size - len(keys))),
         iterations=int(iterations),
         converged=bool(converged),
-        condition_number=condition,
-        warnings=tuple(warnings),
+        warnings=tuple(warnings + solver_warnings(converged, iterations, estimated)),
         sigma={c: (None if track.sigma[c] is not None else common[c]) for c in track.columns},
         sigma_estimated=estimated,
         log=tuple(log),
@@ -168,6 +158,17 @@ def fit(
         loss=loss,
         loss_scale=float(loss_scale),
     )
+
+
+def solver_warnings(converged: bool, iterations: int, estimated) -> list[str]:
+    """Warnings about the solve: no convergence; sigma estimated from the residuals."""
+    out = [] if converged else [f"the fit did not converge ({iterations} iterations)"]
+    if estimated:
+        out.append(
+            f"sigma of {', '.join(estimated)} estimated from the residuals: chi2_per_dof is "
+            "about 1 by construction"
+        )
+    return out
 
 
 def evaluate(prob, settings, state, track: Track):
