@@ -40,6 +40,7 @@ def test_posterior_matches_the_gauss_newton_fit(calibrated):
     assert post.priors["body.aero.CD0"] == ("uniform", 0.0, 1e3)
 
 
+@pytest.mark.slow
 def test_a_normal_prior_updates_the_gaussian_exactly(calibrated):
     scenario, track, c = calibrated
     prior_mean, prior_std = c.value[0] + 2.0 * c.std[0], c.std[0]
