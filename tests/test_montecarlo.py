@@ -188,6 +188,7 @@ def _stored_chunks(out: pathlib.Path) -> list:
         return []
 
 
+@pytest.mark.slow  # 45 s; resuming corrupted and truncated runs stays in the default suite
 def test_kill_and_resume(config, reference, tmp_path):
     assert _kill_and_resume(config, tmp_path / "run", reference[2], cycles=4, seed=1) >= 3
 

@@ -311,6 +311,7 @@ DAMPED = {  # light and strongly pitch-damped: a stiff fall (eigenvalue ~ -300 1
 }  # fmt: skip
 
 
+@pytest.mark.slow  # 46 s (a stiff class under tsit5 runs out of steps): CI step 2
 def test_a_class_solver_overrides_the_shared_one(tmp_path):
     """Under the shared tsit5 the stiff class runs out of steps (it needs thousands); with its
     own solver = "auto" (rodas5p, decided from its nominal body: hundreds of steps) it lands,

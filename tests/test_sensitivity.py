@@ -102,6 +102,7 @@ def test_derived_inertia_follows_the_mass(planar, planar_jacobian):
     assert "body.inertia" in planar.derived
 
 
+@pytest.mark.slow  # 56 s (reverse mode through the sampled trajectory): CI step 2
 def test_reverse_mode_differentiates_the_sampled_max_alpha(planar):
     """The samples after impact must not turn reverse-mode cotangents into NaN."""
     params = ("body.aero.CD0", "initial.angle_of_attack")
