@@ -128,6 +128,7 @@ def test_chunk_size_and_run_length_do_not_change_results(
     _assert_identical(_columns(tmp_path), reference[2], slice(samples))
 
 
+@pytest.mark.slow  # 120 s on a loaded 2-core machine (Dask); chunked runs stay in the default suite
 def test_dask_workers_give_identical_results(config, reference, tmp_path):
     from dask.distributed import LocalCluster
 
@@ -187,6 +188,7 @@ def _stored_chunks(out: pathlib.Path) -> list:
         return []
 
 
+@pytest.mark.slow  # 45 s; resuming corrupted and truncated runs stays in the default suite
 def test_kill_and_resume(config, reference, tmp_path):
     assert _kill_and_resume(config, tmp_path / "run", reference[2], cycles=4, seed=1) >= 3
 
