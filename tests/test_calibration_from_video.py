@@ -12,6 +12,8 @@ from debrisjax.io import default_config_path, load_scenario, load_track
 
 pytest.importorskip("av")
 pytest.importorskip("cv2")
+pytestmark = pytest.mark.slow  # 50 s from a cold cache: CI step 2; notebook 07 runs the same
+# chain (render, track, fit, with the same recovery checks) in the default suite
 
 TRUTH = {"body.aero.CD0": 0.5, "body.aero.CM_alpha": -0.5, "track.t0": 0.0}
 """The drop test's own values (its CM_alpha = -CL_alpha d / l = -2 x 0.3 / 1.2)."""

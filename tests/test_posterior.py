@@ -30,6 +30,7 @@ def check_gaussian(post, mean, cov):
     assert post.divergences == 0 and post.warnings == ()
 
 
+@pytest.mark.slow  # 78 s from a cold cache; notebook 07 checks the same claim in the default suite
 def test_posterior_matches_the_gauss_newton_fit(calibrated):
     scenario, track, c = calibrated
     post = posterior(scenario, track, c, seed=0, **DRAWS)

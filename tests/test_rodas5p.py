@@ -119,6 +119,7 @@ def impact_range(cd0, adjoint=diffrax.RecursiveCheckpointAdjoint()):
     return rodas_range(cd0, STIFF_INITIAL, 1e-10, adjoint)
 
 
+@pytest.mark.slow  # 51 s in CI; rodas5p's accuracy and convergence stay in the default suite
 def test_forward_mode_under_vmap_against_central_differences():
     """Forward mode here (33 s to compile); reverse mode under vmap, 2-4 times dearer to
     compile, is checked in CI's slow step (test_reverse_mode_under_vmap_with_a_finished_element)."""

@@ -212,6 +212,7 @@ def dispersed():
     return scenario_from_dict(DISPERSED)
 
 
+@pytest.mark.slow  # 42 s in CI (a 2000-fall Monte Carlo run): CI step 2
 def test_linear_covariance_matches_monte_carlo(dispersed):
     linear = ds.linear_covariance(dispersed)
     assert linear.parameters == ("body.aero.CD0", "initial.speed")

@@ -119,9 +119,7 @@ def fit(
     points = np.concatenate([np.zeros((1, len(keys))), extra])
     log = []
     run = dict(keys=keys, max_iterations=int(max_iterations), callback=callback, log=log)
-    results = [run_start(prob, settings, z, start=i, **run) for i, z in enumerate(points)]
-    costs = tuple(float(result[2]) for result in results)
-    best = results[int(np.argmin(np.nan_to_num(costs, nan=np.inf)))]
+    best, costs = best_start(prob, settings, points, run)
     if estimated:
         table = evaluate(prob, settings, best[1], track)[2]
         common.update(estimated_sigma(table, estimated, len(keys), track.size))
@@ -140,10 +138,7 @@ def fit(
         covariance=cov,
         correlation=corr,
         condition_number=condition,
-        residual_rms={
-            c: float(np.sqrt(np.mean(table["residual"][table["column"] == c] ** 2)))
-            for c in track.columns
-        },
+        residual_rms=residual_rms(table, track.columns),
         chi2_per_dof=float(np.sum(table["normalised"] ** 2) / (table["t"].size - len(keys))),
         iterations=int(iterations),
         converged=bool(converged),
@@ -158,6 +153,21 @@ def fit(
         loss=loss,
         loss_scale=float(loss_scale),
     )
+
+
+def best_start(prob, settings, points, run: dict):
+    """The result of least final cost over the starts `points` (s, k) [z] and every start's
+    final cost."""
+    results = [run_start(prob, settings, z, start=i, **run) for i, z in enumerate(points)]
+    costs = tuple(float(result[2]) for result in results)
+    return results[int(np.argmin(np.nan_to_num(costs, nan=np.inf)))], costs
+
+
+def residual_rms(table: dict, columns) -> dict[str, float]:
+    """{column: RMS of simulated - observed [SI]} of the per-point `table`."""
+    return {
+        c: float(np.sqrt(np.mean(table["residual"][table["column"] == c] ** 2))) for c in columns
+    }
 
 
 def solver_warnings(converged: bool, iterations: int, estimated) -> list[str]:
