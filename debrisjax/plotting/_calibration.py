@@ -8,6 +8,8 @@ from matplotlib.figure import Figure
 
 from ._save import save_png
 
+_TRACK_MARKERS = dict(linestyle="none", marker="o", markersize=3, mfc="none", color="C3")
+"""Open circles: the fitted line drawn over them stays visible."""
 _AXES = {
     "x": ("downrange x [m]", 1.0),
     "z": ("altitude z [m]", 1.0),
@@ -28,8 +30,8 @@ def plot_calibration_fit(track, fitted: dict, sigma: dict | None = None) -> Figu
     axes = list(np.atleast_1d(figure.subplots(panels, 1, squeeze=False)[:, 0]))
     if path:
         ax = axes.pop(0)
-        ax.plot(fitted["x"], fitted["z"], color="C0", label="fitted model")
-        ax.plot(track.values["x"], track.values["z"], ".", color="C3", label="track")
+        ax.plot(fitted["x"], fitted["z"], color="C0", zorder=3, label="fitted model")
+        ax.plot(track.values["x"], track.values["z"], **_TRACK_MARKERS, label="track")
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_xlabel(_AXES["x"][0])
         ax.set_ylabel(_AXES["z"][0])
@@ -38,17 +40,15 @@ def plot_calibration_fit(track, fitted: dict, sigma: dict | None = None) -> Figu
         ax.grid(True, alpha=0.3)
     for ax, name in zip(axes, columns, strict=True):
         label, factor = _AXES[name]
-        ax.plot(fitted["t"], factor * np.asarray(fitted[name]), color="C0", label="fitted model")
+        model = factor * np.asarray(fitted[name])
+        ax.plot(fitted["t"], model, color="C0", zorder=3, label="fitted model")
         error = track.sigma.get(name)
         error = (sigma or {}).get(name) if error is None else error
-        ax.errorbar(
-            track.t,
-            factor * track.values[name],
-            yerr=None if error is None else factor * np.asarray(error),
-            fmt=".",
-            color="C3",
-            label="track",
-        )
+        observed = factor * track.values[name]
+        if error is not None:
+            yerr = factor * np.asarray(error)
+            ax.errorbar(track.t, observed, yerr=yerr, fmt="none", ecolor="C3", alpha=0.4)
+        ax.plot(track.t, observed, **_TRACK_MARKERS, label="track")
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel("track time t [s]")
