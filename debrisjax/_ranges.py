@@ -66,6 +66,39 @@ def _non_negative(unit="", high=INF, safe=0.0):
     return Range(0.0, high, low_inclusive=True, unit=unit, safe=safe)
 
 
+_ANGLE = Range(-1e3, 1e3, True, True, "rad", 0.0)
+_COEFFICIENT = Range(-1e3, 1e3, True, True, "", 0.0)
+_DAMPING = Range(-1e4, 0.0, True, True, "", 0.0)
+_CROSS_DAMPING = Range(-1e4, 1e4, True, True, "", 0.0)
+_WIND = Range(-1e3, 1e3, True, True, "m/s", 0.0)
+_PRODUCT_OF_INERTIA = Range(-1e16, 1e16, True, True, "kg m^2", 0.0)
+
+SIXDOF_CONFIG_RANGES: Mapping[str, Range] = {
+    "site.latitude": Range(-math.pi / 2, math.pi / 2, True, True, "rad", 0.0),
+    "site.longitude": Range(-math.pi, math.pi, True, True, "rad", 0.0),
+    "site.altitude": Range(-1e4, 1e5, True, True, "m", 0.0),
+    "site.heading": Range(0.0, 2 * math.pi, True, True, "rad", 0.0),
+    "initial.heading": Range(0.0, 2 * math.pi, True, True, "rad", 0.0),
+    "initial.velocity_ned": Range(-2e4, 2e4, True, True, "m/s", 0.0),
+    "initial.euler": _ANGLE,
+    "initial.quaternion": Range(-1e3, 1e3, True, True, "", 0.0),
+    "initial.rates": Range(-1e4, 1e4, True, True, "rad/s", 0.0),
+    **{f"body.I{axes}": _positive(1e16, "kg m^2", low=1e-18) for axes in ("xx", "yy", "zz")},
+    **{f"body.I{axes}": _PRODUCT_OF_INERTIA for axes in ("xy", "xz", "yz")},
+    "body.span": _positive(1e3, "m", low=1e-4),
+    "body.chord": _positive(1e3, "m", low=1e-4),
+    **{f"body.aero.{name}": _COEFFICIENT for name in ("CY", "CL", "Cl", "Cm", "Cn")},
+    **{f"body.aero.{name}": _DAMPING for name in ("Clp", "Cmq", "Cnr")},
+    **{f"body.aero.{name}": _CROSS_DAMPING for name in ("Clr", "Cnp")},
+    **{f"wind.{axis}": _WIND for axis in ("north", "east", "down")},
+    "wind.direction_from": Range(0.0, 2 * math.pi, True, True, "rad", 0.0),
+    **{f"wind.profile.{axis}": _WIND for axis in ("north", "east", "down")},
+}
+"""The ranges of the keys of 6-DOF configs only (`[simulation] model = "sixdof"`, read by
+`debrisjax.io`), part of `RANGES`: the site, the NED release state, the inertia tensor's
+components, reference lengths, the 6-DOF aerodynamic coefficients and damping derivatives
+(per radian), NED winds."""
+
 RANGES: Mapping[str, Range] = {
     "body.mass": _positive(1e8, "kg", low=1e-6),
     "body.length": _positive(1e3, "m", low=1e-4),
@@ -100,6 +133,7 @@ RANGES: Mapping[str, Range] = {
     "simulation.atol": Range(0.0, 1e-2, False, True, "", 1e-8),
     "simulation.max_time": _positive(1e7, "s", safe=1.0),
     "simulation.output_step": _positive(1e7, "s"),
+    **SIXDOF_CONFIG_RANGES,
 }
 """Key path -> valid range. Keys are the config's; `initial.altitude` and
 `simulation.ground_altitude` are further bounded by `Environment.release_range` (above the

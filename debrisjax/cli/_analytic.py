@@ -52,9 +52,9 @@ def _density(scenario, release_density: bool) -> tuple[float, str | None]:
 def run(args) -> int:
     """Load the scenario, print the closed form's constants; returns the exit code."""
     from debrisjax.analytic import SmallAngleParameters
-    from debrisjax.io import ConfigError, load_scenario
+    from debrisjax.io import ConfigError, load_scenario, planar_only
 
-    scenario = load_scenario(args.config)
+    scenario = planar_only(load_scenario(args.config), "analytic")
     aero = _small_angle_aero(scenario)
     rho, note = _density(scenario, args.release_density)
     if not rho > 0.0:

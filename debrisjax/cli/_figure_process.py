@@ -21,6 +21,7 @@ _STAND_INS = ("debrisjax", "debrisjax.cli", "debrisjax.plotting")
 _WRITERS = {
     "flight": ("debrisjax.plotting._flight", "write_flight_figures"),
     "overlay": ("debrisjax.plotting._overlay", "write_overlay_figures"),
+    "sixdof": ("debrisjax.plotting._sixdof", "write_sixdof_figures"),
 }
 """The figure writers the child runs: name -> (module, function); NumPy and matplotlib only."""
 

@@ -67,9 +67,9 @@ def _run(args) -> int:
 
     if args.workers is None and args.scheduler is None:
         use_every_core()  # before JAX's first computation; Dask workers use one core each
-    from debrisjax.io import load_scenario, run_footprint, writable_folder
+    from debrisjax.io import load_scenario, planar_only, run_footprint, writable_folder
 
-    scenario = load_scenario(args.config, calibration=args.calibration)
+    scenario = planar_only(load_scenario(args.config, calibration=args.calibration), "footprint")
     writable_folder(args.out)  # fail before the simulation, not after
     summary = run_footprint(
         scenario,

@@ -211,6 +211,8 @@ def _simulate(args) -> int:
     with FigureProcess() if not args.no_plots else contextlib.nullcontext() as figures:
         scenarios = load_scenarios(args.config)
         writable_folder(args.out)  # fail before the simulation, not after
+        if scenarios[0].model == "sixdof":
+            return _simulate_sixdof(scenarios[0], args, figures)
         if scenarios[0].batch_index is not None:
             return _simulate_batch(scenarios, args, figures)
         scenario = scenarios[0]
@@ -239,6 +241,38 @@ def _simulate(args) -> int:
         )
         if summary["branch_point_time_s"] is not None:
             print(f"  branch point  {summary['branch_point_time_s']:.6f} s")
+    print("wrote:")
+    for path in paths:
+        print(f"  {path}")
+    if summary["status"] != "impact":
+        print(f"simulation failed: status {summary['status']} (no ground impact)", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _simulate_sixdof(scenario, args, figures) -> int:
+    """A 6-DOF config: summary.json, trajectory.csv and the figures (by `figures`, a
+    `FigureProcess`, unless it is None)."""
+    from debrisjax.io import ConfigError, sixdof_columns, sixdof_summary_dict, write_sixdof_results
+
+    if args.animate:
+        raise ConfigError(
+            "--animate: the animation is drawn for planar falls only", key="--animate"
+        )
+    flight = scenario.simulate()
+    summary = sixdof_summary_dict(flight, scenario)
+    paths = write_sixdof_results(args.out, flight, scenario)
+    if figures is not None:
+        paths += figures.write("sixdof", sixdof_columns(flight.trajectory), args.out)
+    print(f"{scenario.name}: status {summary['status']}")
+    print(f"  impact time   {summary['impact_time_s']:.3f} s")
+    print(
+        f"  impact point  {summary['impact_latitude_deg']:.6f} deg N, "
+        f"{summary['impact_longitude_deg']:.6f} deg E"
+    )
+    print(f"  downrange     {summary['impact_downrange_m'] / 1e3:.4f} km")
+    print(f"  crossrange    {summary['impact_crossrange_m'] / 1e3:.4f} km")
+    print(f"  impact speed  {summary['impact_speed_mps']:.2f} m/s")
     print("wrote:")
     for path in paths:
         print(f"  {path}")

@@ -69,9 +69,9 @@ def _names(text: str | None, option: str) -> list[str] | None:
 
 
 def _scenario(config):
-    from debrisjax.io import ConfigError, load_scenarios
+    from debrisjax.io import ConfigError, load_scenarios, planar_only
 
-    scenarios = load_scenarios(config)
+    scenarios = [planar_only(s, "sensitivity / calibrate") for s in load_scenarios(config)]
     if scenarios[0].batch_index is not None:
         raise ConfigError(
             f"{config}: sensitivity needs a single [body] config, not {len(scenarios)} [[body]] "

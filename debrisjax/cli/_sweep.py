@@ -93,7 +93,7 @@ def _number_or_text(item: str):
 
 def sweep_scenarios(config, param: str, values: list) -> list:
     """One `Scenario` per value, through the config loader (so every value is checked)."""
-    from debrisjax.io import ConfigError, read_toml, scenario_from_dict
+    from debrisjax.io import ConfigError, planar_only, read_toml, scenario_from_dict
 
     path = pathlib.Path(config)
     data = read_toml(path)
@@ -111,6 +111,7 @@ def sweep_scenarios(config, param: str, values: list) -> list:
                 raise ConfigError(f"--param {param!r}: {where} is not a table", key=param)
         table[keys[-1]] = value
         scenario = scenario_from_dict(config_data, path.resolve().parent, default_name=path.stem)
+        planar_only(scenario, "sweep")
         _resolved_number(scenario, param)
         scenarios.append(scenario)
     return scenarios

@@ -39,6 +39,10 @@ from ._sample_store import SampleStore as SampleStore
 from ._sample_store import read_manifest as read_manifest
 from ._sample_store import read_samples as read_samples
 from ._schema import flatten as flatten
+from ._sixdof_config import planar_only as planar_only
+from ._sixdof_writers import sixdof_columns as sixdof_columns
+from ._sixdof_writers import sixdof_summary_dict as sixdof_summary_dict
+from ._sixdof_writers import write_sixdof_results as write_sixdof_results
 from ._sized import output_times as output_times
 from ._track_file import load_track as load_track
 from ._units import PARSE_ERRORS as PARSE_ERRORS
@@ -49,6 +53,7 @@ from ._writers import file_stem as file_stem
 from ._writers import summary_dict as summary_dict
 from ._writers import writable_folder as writable_folder
 from ._writers import write_batch_results as write_batch_results
+from ._writers import write_columns_csv as write_columns_csv
 from ._writers import write_json as write_json
 from ._writers import write_summary_csv as write_summary_csv
 from ._writers import write_summary_json as write_summary_json

@@ -7,6 +7,7 @@ import re
 from .._config_error import ConfigError
 from ..scenario import Scenario
 from ._config import default_config_path, read_toml, scenario_from_dict
+from ._sixdof_config import is_sixdof
 
 BATCH_CHUNK = 256
 """Bodies of a batch solved per vmapped call."""
@@ -22,7 +23,7 @@ def load_scenarios(path=None) -> list[Scenario]:
 def scenarios_from_dict(data: dict, base_dir=".", *, default_name: str = "scenario"):
     """`load_scenarios` of a parsed config; relative file paths are taken from `base_dir`."""
     bodies = data.get("body") if isinstance(data, dict) else None
-    if not isinstance(bodies, list):
+    if not isinstance(bodies, list) or is_sixdof(data):  # sixdof refuses [[body]] itself
         return [scenario_from_dict(data, base_dir, default_name=default_name)]
     if not bodies:
         raise ConfigError("body = []: a batch needs at least one [[body]] table", key="body")

@@ -40,15 +40,24 @@ import math
 import pathlib
 import tomllib
 
-from .. import SOLVERS, Environment
+from .. import SOLVERS
 from .._config_error import ConfigError, core_errors
 from .._ranges import check
-from ..scenario import BRANCHES, GRAVITY_MODELS, MODELS, Scenario, check_parameter_keys
+from ..scenario import (
+    BRANCHES,
+    GRAVITY_MODELS,
+    MODELS,
+    SIXDOF_MODEL,
+    Scenario,
+    SixDofScenario,
+    check_parameter_keys,
+)
 from ._calibration_config import read_calibration, with_fitted_dispersion, with_values
 from ._dispersion import read_dispersion
 from ._files import read_text
 from ._schema import MAX_DEPTH, Reader, check_depth
-from ._sections import read_atmosphere, read_body, read_initial, read_wind
+from ._sections import check_altitudes, read_atmosphere, read_body, read_initial, read_wind
+from ._sixdof_config import is_sixdof, sixdof_scenario
 
 TOP_KEYS = (
     "name",
@@ -114,10 +123,16 @@ def read_toml(path: pathlib.Path) -> dict:
     return data
 
 
-def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenario") -> Scenario:
-    """A `Scenario` from a parsed config; relative file paths are taken from `base_dir`."""
+def scenario_from_dict(
+    data: dict, base_dir=".", *, default_name: str = "scenario"
+) -> Scenario | SixDofScenario:
+    """A `Scenario` from a parsed config (a `SixDofScenario` for `[simulation] model =
+    "sixdof"`); relative file paths are taken from `base_dir`."""
     reader = Reader(pathlib.Path(base_dir))
     check_depth(data, "config")
+    if is_sixdof(data):
+        sim = read_simulation(reader, data["simulation"])
+        return sixdof_scenario(reader, data, sim, default_name)
     if "calibration" in data:
         return _calibrated_scenario(reader, data, default_name)
     reader.table(data, "", TOP_KEYS, required=("body", "initial"))
@@ -133,7 +148,7 @@ def scenario_from_dict(data: dict, base_dir=".", *, default_name: str = "scenari
     atmosphere, atmosphere_resolved = read_atmosphere(reader, data.get("atmosphere", {}))
     wind, wind_resolved = read_wind(reader, data.get("wind", {}))
     sim = read_simulation(reader, data.get("simulation", {}))
-    _check_altitudes(atmosphere, initial.altitude, sim["ground_altitude"])
+    check_altitudes(atmosphere, initial.altitude, sim["ground_altitude"])
     body_name = (
         body_resolved["name"]
         if "name" in data["body"] or "preset" in data["body"]
@@ -223,7 +238,7 @@ def read_simulation(reader: Reader, data, where: str = "simulation") -> dict:
     t = reader.table(data, where, SIMULATION_KEYS)
     p = where
     sim = {
-        "model": reader.choice(t, p, "model", tuple(MODELS), "planar"),
+        "model": reader.choice(t, p, "model", (*MODELS, SIXDOF_MODEL), "planar"),
         **_read_branch(reader, t),
         "solver": reader.choice(t, p, "solver", (*SOLVERS, "auto"), "tsit5"),
         "rtol": reader.quantity(t, p, "rtol", "dimensionless", 1e-8),
@@ -261,19 +276,3 @@ def _read_branch(reader: Reader, t: dict) -> dict:
             key="simulation.branch",
         )
     return {}
-
-
-def _check_altitudes(atmosphere, altitude: float, ground: float) -> None:
-    """The ground must lie inside the atmosphere model, the release above the ground and
-    inside the model (the ranges of `Environment`, which the solver also applies)."""
-    with core_errors("simulation.ground_altitude"):
-        env = Environment(atmosphere, ground_altitude=ground)
-        check("simulation.ground_altitude", ground, env.ground_range())
-    try:
-        check("initial.altitude", altitude, env.release_range())
-    except ValueError as exc:
-        raise ConfigError(
-            f"{exc} (above simulation.ground_altitude = {ground!r} m, at most the atmosphere "
-            f"model's top)",
-            key="initial.altitude",
-        ) from None

@@ -28,6 +28,7 @@ from ..distributions import LogNormal, TruncatedNormal, Uniform
 from ..safety import RELEASE_KEYS, Breakup, Fixed, FragmentClass, Maxwell
 from ._config import read_simulation, scenario_from_dict
 from ._schema import Reader
+from ._sixdof_config import planar_only
 
 DELTA_V = {
     "maxwell": ("sigma",),
@@ -138,7 +139,7 @@ def read_fragment(
     if overrides and isinstance(simulation, dict):  # else scenario_from_dict reports the table
         config["simulation"] = {**simulation, **overrides}
     try:
-        scenario = scenario_from_dict(config, reader.base_dir)
+        scenario = planar_only(scenario_from_dict(config, reader.base_dir), "safety-area")
     except ConfigError as exc:
         raise _in_fragment(exc, where, name) from None
     for key in scenario.dispersion.names:

@@ -9,6 +9,7 @@ from .. import (
     Body,
     ConstantDragAero,
     ConstantWind,
+    Environment,
     FullCircleAero,
     InitialConditions,
     LinearAero,
@@ -248,3 +249,19 @@ def read_profile_csv(path: pathlib.Path, raw: str) -> tuple[np.ndarray, np.ndarr
         for name in ("altitude", "speed")
     ]
     return columns[0], columns[1]
+
+
+def check_altitudes(atmosphere, altitude: float, ground: float) -> None:
+    """The ground must lie inside the atmosphere model, the release above the ground and
+    inside the model (the ranges of `Environment`, which the solver also applies)."""
+    with core_errors("simulation.ground_altitude"):
+        env = Environment(atmosphere, ground_altitude=ground)
+        check("simulation.ground_altitude", ground, env.ground_range())
+    try:
+        check("initial.altitude", altitude, env.release_range())
+    except ValueError as exc:
+        raise ConfigError(
+            f"{exc} (above simulation.ground_altitude = {ground!r} m, at most the atmosphere "
+            f"model's top)",
+            key="initial.altitude",
+        ) from None

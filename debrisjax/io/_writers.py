@@ -136,9 +136,14 @@ def write_json(path, data) -> pathlib.Path:
 def write_trajectory_csv(path, trajectory: Trajectory) -> pathlib.Path:
     """Write the valid rows of one trajectory, one column per `TRAJECTORY_UNITS` entry (SI),
     with a header naming the units: ``t [s],x [m],z [m],...``."""
-    columns = trajectory.columns()
-    header = ",".join(f"{name} [{unit}]" for name, unit in TRAJECTORY_UNITS.items())
-    table = np.column_stack([columns[name] for name in TRAJECTORY_UNITS])
+    return write_columns_csv(path, trajectory.columns(), TRAJECTORY_UNITS)
+
+
+def write_columns_csv(path, columns: dict, units: dict[str, str]) -> pathlib.Path:
+    """Write the (n,) arrays `columns[name]` for each name of `units` ({name: SI unit}), in
+    that order, under a header naming the units: ``t [s],x [m],...``."""
+    header = ",".join(f"{name} [{unit}]" for name, unit in units.items())
+    table = np.column_stack([columns[name] for name in units])
     buffer = io.StringIO()
     np.savetxt(buffer, table, fmt="%.17g", delimiter=",", header=header, comments="")
     return atomic_write(path, buffer.getvalue())

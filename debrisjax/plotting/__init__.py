@@ -1,5 +1,5 @@
-"""Figures of simulated falls, calibrations, impact footprints and safety-area envelopes
-(matplotlib, Agg canvas, no pyplot state)."""
+"""Figures of simulated falls (planar and 6-DOF), calibrations, impact footprints and
+safety-area envelopes (matplotlib, Agg canvas, no pyplot state)."""
 
 from ._animation import animate_flight as animate_flight
 from ._calibration import plot_calibration_fit as plot_calibration_fit
@@ -11,4 +11,5 @@ from ._footprint import plot_footprint as plot_footprint
 from ._overlay import plot_overlay as plot_overlay
 from ._overlay import plot_sweep as plot_sweep
 from ._save import save_png as save_png
+from ._sixdof import plot_sixdof_flight as plot_sixdof_flight
 from ._tornado import plot_tornado as plot_tornado

@@ -21,3 +21,5 @@ from ._scenario import BRANCHES as BRANCHES
 from ._scenario import MODELS as MODELS
 from ._scenario import Scenario as Scenario
 from ._scenario import build_model as build_model
+from ._sixdof import SIXDOF_MODEL as SIXDOF_MODEL
+from ._sixdof import SixDofScenario as SixDofScenario

@@ -1,0 +1,160 @@
+"""6-DOF configs (`[simulation] model = "sixdof"`) -> `SixDofScenario`.
+
+    [site]        latitude, longitude (required over the WGS-84 Earth, default 0 over the flat
+                  one), altitude (the ground's; default simulation.ground_altitude, else 0),
+                  heading = 0 (azimuth of the downrange axis from north, clockwise; `azimuth`
+                  is the planar spelling of the same key)
+    [earth]       model = "wgs84" (default: J2 gravity, rotating) | "flat" (non-rotating, the
+                  [simulation] gravity model)
+    [initial]     altitude (geodetic altitude of the release); the velocity: speed and
+                  flight_path_angle (+ heading, default site.heading), AIR-relative as in the
+                  planar model, or velocity_ned = [n, e, d] (Earth-relative); the attitude:
+                  euler = [yaw, pitch, roll] or quaternion = [w, x, y, z] (body vs local NED),
+                  default (heading, flight_path_angle + angle_of_attack, 0); body rates
+                  rates = [p, q, r] vs inertial space, default (0, pitch_rate, 0); x refused
+    [body]        mass, length, radius, reference_area (default pi r^2), inertia tensor or
+                  Ixx ... Iyz (`debrisjax.io._sixdof_body`), span and chord (default length)
+    [body.aero]   a planar model (full_circle | linear | table, + Clp) -> AxisymmetricAero;
+                  "constant" (CD, CY, CL, Cl, Cm, Cn, Clp, Clr, Cmq, Cnp, Cnr) -> ConstantAero;
+                  "daveml" (file) -> DaveMLAero (with `debrisjax.io.load_daveml`)
+    [atmosphere]  as for planar
+    [wind]        north, east, down | speed (+ direction_from) | altitude = [...] with arrays
+                  north, east, down | file (CSV: altitude, north, east, down [units])
+    [simulation]  model = "sixdof", solver, rtol, atol, max_time, output_step, max_steps;
+                  gravity (flat Earth only), ground_altitude (= site.altitude)
+
+[dispersion], [calibration] and [[body]] batches are planar-only.
+"""
+
+from .._config_error import ConfigError, core_errors
+from ..scenario import GRAVITY_MODELS, SIXDOF_MODEL, SixDofScenario
+from ..sixdof import FlatEarth, SixDofEnvironment, WGS84Earth
+from ._schema import Reader
+from ._sections import check_altitudes, read_atmosphere
+from ._sixdof_body import read_rigid_body
+from ._sixdof_sections import read_sixdof_initial, read_sixdof_site, read_wind_ned
+
+SIXDOF_TOP_KEYS = ("name", "body", "initial", "atmosphere", "wind", "simulation", "site", "earth")
+EARTH_MODELS = ("wgs84", "flat")
+_PLANAR_ONLY = {"dispersion": "[dispersion]", "calibration": "[calibration]"}
+
+
+def is_sixdof(data) -> bool:
+    """Whether the parsed config names `[simulation] model = "sixdof"`."""
+    sim = data.get("simulation") if isinstance(data, dict) else None
+    return isinstance(sim, dict) and sim.get("model") == SIXDOF_MODEL
+
+
+def sixdof_scenario(reader: Reader, data: dict, sim: dict, default_name: str) -> SixDofScenario:
+    """The `SixDofScenario` of a parsed 6-DOF config whose [simulation] table `sim` is read
+    (`read_simulation`)."""
+    for key, table in _PLANAR_ONLY.items():
+        if key in data:
+            raise ConfigError(
+                f"{key}: {table} is not supported for simulation.model = 'sixdof' (planar "
+                "models only)",
+                key=key,
+            )
+    reader.table(data, "", SIXDOF_TOP_KEYS, required=("body", "initial"), context=" for sixdof")
+    if isinstance(data["body"], list):
+        raise ConfigError(
+            "body: [[body]] batches are not supported for simulation.model = 'sixdof'; give one "
+            "[body] table",
+            key="body",
+        )
+    earth_table = reader.table(data.get("earth", {}), "earth", ("model",))
+    earth_model = reader.choice(earth_table, "earth", "model", EARTH_MODELS, "wgs84")
+    site = read_sixdof_site(reader, data.get("site", {}), earth_model)
+    site["altitude"] = _ground_altitude(data["simulation"], sim, site["altitude"])
+    atmosphere, atmosphere_resolved = read_atmosphere(reader, data.get("atmosphere", {}))
+    wind, wind_resolved = read_wind_ned(reader, data.get("wind", {}), site["heading"])
+    body, body_resolved = read_rigid_body(reader, data["body"])
+    initial, initial_resolved = read_sixdof_initial(reader, data["initial"], site, wind)
+    check_altitudes(atmosphere, initial_resolved["altitude"], site["altitude"])
+    earth = _earth(earth_model, data["simulation"], sim, site)
+    with core_errors("simulation"):
+        environment = SixDofEnvironment(earth, atmosphere, wind, site["altitude"])
+    named = "name" in data["body"] or "preset" in data["body"]
+    name = reader.string(data, "", "name", body_resolved["name"] if named else default_name)
+    sim = {
+        **{key: value for key, value in sim.items() if key != "gravity" or earth_model == "flat"},
+        "ground_altitude": site["altitude"],
+    }
+    resolved = {
+        "name": name,
+        "site": site,
+        "earth": {"model": earth_model},
+        "body": body_resolved,
+        "initial": initial_resolved,
+        "atmosphere": atmosphere_resolved,
+        "wind": wind_resolved,
+        "simulation": sim,
+    }
+    for key, unit in (
+        ("latitude", "rad"),
+        ("longitude", "rad"),
+        ("altitude", "m"),
+        ("heading", "rad"),
+    ):
+        reader.units[f"site.{key}"] = unit
+    return SixDofScenario(
+        name=name,
+        body=body,
+        initial=initial,
+        environment=environment,
+        solver=sim["solver"],
+        rtol=sim["rtol"],
+        atol=sim["atol"],
+        max_time=sim["max_time"],
+        output_step=sim["output_step"],
+        max_steps=sim["max_steps"],
+        resolved=resolved,
+        units=dict(reader.units),
+        site=site,
+    )
+
+
+def _ground_altitude(table: dict, sim: dict, site_altitude) -> float:
+    """The ground altitude [m]: site.altitude, else simulation.ground_altitude (both given:
+    they must agree)."""
+    if site_altitude is None:
+        return sim["ground_altitude"]
+    if "ground_altitude" in table and sim["ground_altitude"] != site_altitude:
+        raise ConfigError(
+            f"site.altitude = {site_altitude!r} m and simulation.ground_altitude = "
+            f"{sim['ground_altitude']!r} m differ: for sixdof the ground is at the site's "
+            "altitude; give one of them",
+            key="site.altitude",
+        )
+    return site_altitude
+
+
+def _earth(model: str, table: dict, sim: dict, site: dict):
+    """The Earth of [earth] `model`; simulation.gravity only for the flat Earth."""
+    if sim["solver"] == "auto":
+        raise ConfigError(
+            "simulation.solver = 'auto': the automatic choice is for the planar models; "
+            "name a solver for sixdof (e.g. 'tsit5')",
+            key="simulation.solver",
+        )
+    if model == "wgs84":
+        if "gravity" in table:
+            raise ConfigError(
+                f"simulation.gravity = {table['gravity']!r}: only for [earth] model = 'flat' "
+                "(the WGS-84 Earth has its own J2 gravity)",
+                key="simulation.gravity",
+            )
+        return WGS84Earth()
+    gravity = GRAVITY_MODELS[sim["gravity"]]()
+    return FlatEarth(gravity=gravity, latitude=site["latitude"], longitude=site["longitude"])
+
+
+def planar_only(scenario, command: str):
+    """`scenario` if it is planar, else `ConfigError`: `command` runs the planar models only."""
+    if scenario.model == SIXDOF_MODEL:
+        raise ConfigError(
+            f"simulation.model = 'sixdof': `debrisjax {command}` runs the planar models only; "
+            "`debrisjax simulate` and `validate` run 6-DOF configs",
+            key="simulation.model",
+        )
+    return scenario

@@ -1,0 +1,54 @@
+"""`SixDofScenario`: a checked 6-DOF set-up in SI units (a config with `[simulation] model =
+"sixdof"`), the sibling of `Scenario` with the same `simulate()`."""
+
+import dataclasses
+
+from .._config_error import core_errors
+from ..sixdof import RigidBody, SixDofEnvironment, SixDofFlight, SixDofInitial, simulate_sixdof
+
+SIXDOF_MODEL = "sixdof"
+"""[simulation] model of the 6-DOF rigid body over a WGS-84 or flat Earth."""
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class SixDofScenario:
+    """A fully checked 6-DOF set-up, in SI units.
+
+    `body`, `initial` and `environment` are the arguments of `debrisjax.sixdof.simulate_sixdof`;
+    `solver`, `rtol`, `atol`, `max_time` [s], `output_step` [s] and `max_steps` its settings.
+    `resolved` is the whole config with defaults filled and every quantity in SI (JSON-
+    serialisable); `units` maps each resolved key path to its SI unit. `site`: latitude,
+    longitude, altitude, heading of the site [rad, m].
+    """
+
+    name: str
+    body: RigidBody
+    initial: SixDofInitial
+    environment: SixDofEnvironment
+    solver: str
+    rtol: float
+    atol: float
+    max_time: float
+    output_step: float
+    max_steps: int
+    resolved: dict
+    units: dict = dataclasses.field(default_factory=dict)
+    site: dict | None = None
+    model: str = SIXDOF_MODEL
+    batch_index: None = None
+    """Always `None`: a 6-DOF config holds one body (as `Scenario.batch_index`)."""
+
+    def simulate(self) -> SixDofFlight:
+        """Run `simulate_sixdof`, sampling the trajectory every `output_step` [s]."""
+        with core_errors("simulation"):
+            return simulate_sixdof(
+                self.body,
+                self.initial,
+                self.environment,
+                solver=self.solver,
+                rtol=self.rtol,
+                atol=self.atol,
+                max_time=self.max_time,
+                saveat=self.output_step,
+                max_steps=self.max_steps,
+            )

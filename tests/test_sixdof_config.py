@@ -1,0 +1,274 @@
+"""6-DOF configs (`[simulation] model = "sixdof"`): keys, units, defaults, the resolved table,
+and a refusal naming the key, the value and the valid range for each kind of bad value."""
+
+import copy
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+
+import debrisjax as dj
+from debrisjax.cli import main
+from debrisjax.io import ConfigError, load_scenario, read_toml, scenario_from_dict
+from debrisjax.scenario import SixDofScenario
+from debrisjax.sixdof import AxisymmetricAero, ConstantAero, FlatEarth, WGS84Earth
+
+EXAMPLE = dj.io.default_config_path().with_name("sixdof.toml")
+DATA = read_toml(EXAMPLE)
+SCENARIO = load_scenario(EXAMPLE)
+
+
+def _config(**changes) -> dict:
+    """The example's parsed config with `changes` {"table.key": value (None: removed)}."""
+    data = copy.deepcopy(DATA)
+    for path, value in changes.items():
+        *tables, key = path.split(".")
+        target = data
+        for table in tables:
+            target = target.setdefault(table, {})
+        if value is None:
+            target.pop(key, None)
+        else:
+            target[key] = value
+    return data
+
+
+def _load(**changes):
+    return scenario_from_dict(_config(**changes), EXAMPLE.parent)
+
+
+def test_example_resolves_units_and_defaults():
+    s, r = SCENARIO, SCENARIO.resolved
+    assert isinstance(s, SixDofScenario) and s.model == "sixdof"
+    assert isinstance(s.environment.earth, WGS84Earth)
+    assert isinstance(s.body.aero, AxisymmetricAero) and float(s.body.aero.Clp) == -0.4
+    assert r["site"]["latitude"] == pytest.approx(math.radians(5.236), rel=1e-15)
+    assert r["site"]["heading"] == pytest.approx(math.radians(93), rel=1e-15)
+    np.testing.assert_array_equal(
+        np.asarray(s.body.inertia), [[0.55, 0.0, -0.04], [0.0, 8.8, 0.0], [-0.04, 0.0, 8.8]]
+    )
+    assert r["body"]["span"] == r["body"]["chord"] == 1.6
+    assert r["body"]["aero"]["CM_alpha"] == pytest.approx(-3.0 * 0.05 / 1.6)
+    # default attitude: yaw = heading, pitch = flight_path_angle + angle_of_attack, roll 0
+    np.testing.assert_allclose(r["initial"]["euler"], np.radians([93, 45, 0]), rtol=1e-15)
+    np.testing.assert_allclose(r["initial"]["rates"], np.radians([20, 60, -15]), rtol=1e-15)
+    assert r["simulation"]["ground_altitude"] == 0.0 and "gravity" not in r["simulation"]
+    assert s.units["body.inertia"] == "kg m^2" and s.units["initial.rates"] == "rad/s"
+    json.dumps(r)
+
+
+def test_release_velocity_is_air_relative_plus_the_wind():
+    """speed, flight_path_angle and heading give the air-relative velocity (the planar
+    meaning); velocity_ned adds the wind at the release altitude (20 km: the profile's
+    linear interpolation between 16 km (-3, -18) and 25 km (-1, -8) m/s)."""
+    v, gamma, psi = 600.0, math.radians(25), math.radians(93)
+    w = np.array([-3.0, -18.0, 0.0]) + 4.0 / 9.0 * np.array([2.0, 10.0, 0.0])
+    expected = v * np.array(
+        [math.cos(gamma) * math.cos(psi), math.cos(gamma) * math.sin(psi), -math.sin(gamma)]
+    )
+    np.testing.assert_allclose(
+        SCENARIO.resolved["initial"]["velocity_ned"], expected + w, rtol=1e-14
+    )
+
+
+def test_resolved_is_a_valid_config():
+    again = scenario_from_dict(json.loads(json.dumps(SCENARIO.resolved)), EXAMPLE.parent)
+    assert again.resolved == SCENARIO.resolved
+
+
+def test_default_inertia_is_the_planar_solid_cylinder():
+    s = _load(**{f"body.{k}": None for k in ("Ixx", "Iyy", "Izz", "Ixz")})
+    m, l, r = 40.0, 1.6, 0.12
+    transverse = m * (3 * r * r + l * l) / 12
+    np.testing.assert_allclose(
+        np.asarray(s.body.inertia), np.diag([m * r * r / 2, transverse, transverse]), rtol=1e-15
+    )
+    scalar = _load(**{f"body.{k}": None for k in ("Iyy", "Izz", "Ixz")}, **{"body.inertia": 7.0})
+    np.testing.assert_allclose(np.diag(np.asarray(scalar.body.inertia)), [0.55, 7.0, 7.0])
+
+
+def test_inertia_tensor_and_products():
+    tensor = [[1.0, -0.1, 0.2], [-0.1, 8.0, 0.0], [0.2, 0.0, 8.5]]
+    keys = {f"body.{k}": None for k in ("Ixx", "Iyy", "Izz", "Ixz")}
+    s = _load(**keys, **{"body.inertia": tensor})
+    np.testing.assert_array_equal(np.asarray(s.body.inertia), tensor)
+    components = _load(
+        **{"body.Ixx": 1.0, "body.Iyy": 8.0, "body.Izz": 8.5, "body.Ixy": 0.1, "body.Ixz": -0.2}
+    )
+    np.testing.assert_array_equal(np.asarray(components.body.inertia), tensor)
+
+
+def test_attitude_from_a_quaternion():
+    """The quaternion of yaw 30, pitch 20, roll 10 deg (3-2-1, scalar first) gives those
+    Euler angles."""
+    yaw, pitch, roll = np.radians([30.0, 20.0, 10.0]) / 2
+    cy, sy, cp, sp, cr, sr = (
+        np.cos(yaw),
+        np.sin(yaw),
+        np.cos(pitch),
+        np.sin(pitch),
+        np.cos(roll),
+        np.sin(roll),
+    )
+    q = [
+        cr * cp * cy + sr * sp * sy,
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+    ]
+    s = _load(**{"initial.angle_of_attack": None, "initial.quaternion": [2 * x for x in q]})
+    np.testing.assert_allclose(s.resolved["initial"]["euler"], np.radians([30, 20, 10]), rtol=1e-12)
+
+
+def test_wind_forms():
+    still = {"wind": {}}
+    north = scenario_from_dict(
+        {**_config(), **still, "wind": {"speed": "10 m/s", "direction_from": "0 deg"}},
+        EXAMPLE.parent,
+    )
+    assert north.resolved["wind"] == pytest.approx({"north": -10.0, "east": 0.0, "down": 0.0})
+    downrange = scenario_from_dict({**_config(), "wind": {"speed": 4.0}}, EXAMPLE.parent)
+    heading = math.radians(93)
+    assert downrange.resolved["wind"] == pytest.approx(
+        {"north": 4 * math.cos(heading), "east": 4 * math.sin(heading), "down": 0.0}, abs=1e-12
+    )
+    constant = scenario_from_dict({**_config(), "wind": {"east": "10 kt"}}, EXAMPLE.parent)
+    assert constant.resolved["wind"]["east"] == pytest.approx(10 * 1852 / 3600)
+
+
+def test_wind_file_with_units(tmp_path):
+    (tmp_path / "wind.csv").write_text(
+        "# NED wind\naltitude [km],north [kt],east [m/s],down [m/s]\n0,10,1,0\n5,20,2,0.5\n"
+    )
+    s = scenario_from_dict({**_config(), "wind": {"file": "wind.csv"}}, tmp_path)
+    np.testing.assert_allclose(
+        np.asarray(s.environment.wind(2500.0)), [15 * 1852 / 3600, 1.5, 0.25]
+    )
+
+
+def test_flat_earth_takes_the_planar_gravity_and_site_defaults():
+    s = _load(
+        **{
+            "earth.model": "flat",
+            "simulation.gravity": "inverse_square",
+            "site.latitude": None,
+            "site.longitude": None,
+        }
+    )
+    assert isinstance(s.environment.earth, FlatEarth)
+    assert type(s.environment.earth.gravity).__name__ == "InverseSquareGravity"
+    assert s.resolved["site"]["latitude"] == 0.0
+
+
+def test_constant_aero():
+    aero = {"model": "constant", "CD": 0.8, "Cmq": "-3", "Clr": 0.1}
+    s = scenario_from_dict({**_config(), "body": {**DATA["body"], "aero": aero}}, EXAMPLE.parent)
+    assert isinstance(s.body.aero, ConstantAero)
+    assert s.resolved["body"]["aero"] == {
+        "model": "constant",
+        "CD": 0.8,
+        "CY": 0.0,
+        "CL": 0.0,
+        "Cl": 0.0,
+        "Cm": 0.0,
+        "Cn": 0.0,
+        "Clp": 0.0,
+        "Clr": 0.1,
+        "Cmq": -3.0,
+        "Cnp": 0.0,
+        "Cnr": 0.0,
+    }
+
+
+_TRIANGLE = {"body.Ixx": "20 kg*m^2", "body.Ixz": None}
+_NOT_DEFINITE = {"body.Ixz": "5 kg*m^2"}
+REFUSALS = [
+    (
+        {"site.latitude": "95 deg"},
+        "site.latitude",
+        ["1.658062789", "[-1.5708, 1.5708] rad", "'95 deg'"],
+    ),
+    ({"site.longitude": None}, "site.longitude", ["missing"]),
+    ({"site.heading": "-10 deg"}, "site.heading", ["[0, 6.28319] rad"]),
+    ({"site.azimuth": "10 deg"}, "site.azimuth", ["not both"]),
+    ({"site.altitude": 5.0, "simulation.ground_altitude": 10.0}, "site.altitude", ["differ"]),
+    ({"earth.model": "round"}, "earth.model", ["'wgs84', 'flat'"]),
+    ({"body.Ixx": "-1 kg*m^2"}, "body.Ixx", ["-1.0 kg m^2", "[1e-18, 1e+16] kg m^2"]),
+    ({"body.Ixy": "1e17 kg*m^2"}, "body.Ixy", ["[-1e+16, 1e+16] kg m^2"]),
+    (_TRIANGLE, "body.inertia", ["triangle inequality", "[8.8, 8.8, 20]"]),
+    (_NOT_DEFINITE, "body.inertia", ["not positive definite"]),
+    ({"body.inertia": [[1, 0, 0], [0.5, 1, 0], [0, 0, 1]]}, "body.Ixx", ["not both"]),
+    ({"body.span": "0 m"}, "body.span", ["[0.0001, 1000] m"]),
+    (
+        {"body.radius": None, "body.Ixx": None, "body.reference_area": 0.05},
+        "body.radius",
+        ["body.Ixx", "m r^2 / 2"],
+    ),
+    ({"body.aero.Clp": 0.5}, "body.aero.Clp", ["[-10000, 0]"]),
+    ({"body.aero.Cnr": -1}, "body.aero.Cnr", ["not a known key", "full_circle"]),
+    ({"body.aero.model": "daveml2"}, "body.aero.model", ["'daveml'"]),
+    ({"initial.x": "10 m"}, "initial.x", ["leave initial.x out"]),
+    ({"initial.velocity_ned": [1, 2, 3]}, "initial.speed", ["velocity_ned"]),
+    ({"initial.speed": None}, "initial.speed", ["missing", "velocity_ned"]),
+    ({"initial.euler": [0, 1]}, "initial.euler", ["array of 3"]),
+    ({"initial.euler": [0, 0, 0]}, "initial.angle_of_attack", ["both given"]),
+    ({"initial.rates": ["1e5 rad/s", 0, 0]}, "initial.rates", ["[-10000, 10000] rad/s"]),
+    ({"initial.pitch_rate": "1 deg/s"}, "initial.pitch_rate", ["both given"]),
+    (
+        {"initial.angle_of_attack": None, "initial.quaternion": [0, 0, 0, 0]},
+        "initial.quaternion",
+        ["norm"],
+    ),
+    ({"initial.heading": "400 deg"}, "initial.heading", ["[0, 6.28319] rad"]),
+    ({"wind.speed": 3.0}, "wind", ["one form"]),
+    ({"wind.north": [1, 2]}, "wind.north", ["array of 5"]),
+    ({"wind.altitude": [0, 2000, 2000, 16000, 25000]}, "wind", ["increase strictly"]),
+    ({"wind.east": [0, 0, 0, 0, "3000 m/s"]}, "wind.east", ["[-1000, 1000] m/s"]),
+    ({"simulation.gravity": "constant"}, "simulation.gravity", ["flat"]),
+    ({"simulation.solver": "auto"}, "simulation.solver", ["name a solver"]),
+    ({"simulation.rtol": 1.0}, "simulation.rtol", ["[1e-14, 0.01]"]),
+    ({"dispersion.body": {}}, "dispersion", ["planar models only"]),
+]
+
+
+@pytest.mark.parametrize("changes, key, fragments", REFUSALS, ids=[r[1] for r in REFUSALS])
+def test_refusals_name_the_key_value_and_range(changes, key, fragments):
+    with pytest.raises(ConfigError) as info:
+        _load(**changes)
+    assert info.value.key == key, str(info.value)
+    message = str(info.value)
+    assert key in message
+    for fragment in fragments:
+        assert fragment in message, message
+
+
+def test_daveml_hook_without_a_reader(tmp_path):
+    if hasattr(dj.io, "load_daveml"):
+        pytest.skip("this version has the DAVE-ML reader")
+    (tmp_path / "aero.dml").write_text("<DAVEfunc/>")
+    body = {**DATA["body"], "aero": {"model": "daveml", "file": "aero.dml"}}
+    with pytest.raises(ConfigError, match=re.escape("debrisjax.io.load_daveml")):
+        scenario_from_dict({**_config(), "body": body}, tmp_path)
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["analytic"],
+        ["footprint", "--samples", "2"],
+        ["sweep", "--param", "body.mass", "--values", "1,2"],
+    ],
+)
+def test_planar_commands_refuse_sixdof_configs(command, tmp_path, capsys):
+    code = main(
+        [
+            command[0],
+            str(EXAMPLE),
+            *command[1:],
+            *(["--out", str(tmp_path)] if command[0] != "analytic" else []),
+        ]
+    )
+    assert code == 2
+    assert "runs the planar models only" in capsys.readouterr().err
