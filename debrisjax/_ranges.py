@@ -78,7 +78,7 @@ RANGES: Mapping[str, Range] = {
     "body.aero.CW": _non_negative(high=1e3),
     "body.aero.CM_alpha": Range(-1e3, 1e3, True, True, "1/rad", 0.0),
     "body.aero.CMq": Range(-1e4, 0.0, True, True, "", 0.0),
-    "body.aero.CD": _positive(1e3, ""),
+    "body.aero.CD": _non_negative(high=1e3),
     "body.aero.table": _finite(""),
     "initial.x": Range(-1e8, 1e8, True, True, "m", 0.0),
     "initial.altitude": _finite("m", 1e3),
@@ -100,6 +100,21 @@ RANGES: Mapping[str, Range] = {
     "simulation.atol": Range(0.0, 1e-2, False, True, "", 1e-8),
     "simulation.max_time": _positive(1e7, "s", safe=1.0),
     "simulation.output_step": _positive(1e7, "s"),
+    "body.span": _positive(1e3, "m", low=1e-4),
+    "body.chord": _positive(1e3, "m", low=1e-4),
+    "body.products_of_inertia": Range(-1e16, 1e16, True, True, "kg m^2", 0.0),
+    **{
+        f"body.aero.{c}": Range(-1e3, 1e3, True, True, "", 0.0)
+        for c in ("CY", "CL", "Cl", "Cm", "Cn")
+    },
+    **{f"body.aero.{c}": Range(-1e4, 0.0, True, True, "", 0.0) for c in ("Clp", "Cmq", "Cnr")},
+    **{f"body.aero.{c}": Range(-1e4, 1e4, True, True, "", 0.0) for c in ("Clr", "Cnp")},
+    "site.latitude": Range(-0.5 * math.pi, 0.5 * math.pi, True, True, "rad", 0.0),
+    "site.longitude": Range(-1e3, 1e3, True, True, "rad", 0.0),
+    "site.heading": Range(-1e3, 1e3, True, True, "rad", 0.0),
+    "initial.velocity_ned": Range(-2e4, 2e4, True, True, "m/s", 0.0),
+    "initial.euler": Range(-1e3, 1e3, True, True, "rad", 0.0),
+    "initial.rates": Range(-1e4, 1e4, True, True, "rad/s", 0.0),
 }
 """Key path -> valid range. Keys are the config's; `initial.altitude` and
 `simulation.ground_altitude` are further bounded by `Environment.release_range` (above the

@@ -13,8 +13,8 @@ PACKAGE = ROOT / "debrisjax"
 CORE = "debrisjax"
 """The layer name of the root package's own modules (`debrisjax/__init__.py`, `debrisjax/_*.py`)."""
 LAYERS = (
-    (CORE, "aero", "atmosphere", "distributions", "dynamics", "solvers", "analytic"),
-    ("presets", "scenario"),
+    (CORE, "aero", "atmosphere", "distributions", "dynamics", "solvers", "analytic", "sixdof"),
+    ("checkcases", "presets", "scenario"),
     ("footprint", "montecarlo"),
     ("calibration", "safety", "sensitivity"),
     ("plotting",),
