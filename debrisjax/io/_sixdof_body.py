@@ -2,9 +2,9 @@
 
 The inertia tensor is `inertia = [[...], [...], [...]]` about the centre of mass in body axes
 (x nose, y right, z down), or its components `Ixx, Iyy, Izz` and products `Ixy, Ixz, Iyz`
-(Ixy = integral of x y dm; the tensor holds -Ixy off the diagonal). A scalar `inertia` keeps its
-planar meaning, the transverse moment Iyy = Izz. Defaults, as the planar model's solid
-cylinder: Iyy = Izz = m (3 r^2 + l^2) / 12, Ixx = m r^2 / 2, products 0.
+(Ixy = integral of x y dm; the tensor holds -Ixy off the diagonal, as `RigidBody`). A scalar
+`inertia` keeps its planar meaning, the transverse moment Iyy = Izz. Defaults, as the planar
+model's solid cylinder: Iyy = Izz = m (3 r^2 + l^2) / 12, Ixx = m r^2 / 2, products 0.
 """
 
 import importlib
@@ -12,10 +12,11 @@ import math
 
 import numpy as np
 
+from .. import sixdof
 from .._body import default_pitch_inertia
 from .._config_error import ConfigError, core_errors
 from ..scenario import AERO_KEYS
-from ..sixdof import AxisymmetricAero, ConstantAero, DaveMLAero, RigidBody
+from ..sixdof import AxisymmetricAero, ConstantAero, RigidBody
 from ._checked import checked, matrix, range_checked
 from ._schema import REQUIRED, Reader
 from ._sections import read_aero, with_preset
@@ -61,10 +62,12 @@ def read_rigid_body(reader: Reader, data) -> tuple[RigidBody, dict]:
     span = checked(reader, t, "body", "span", "length", length)
     chord = checked(reader, t, "body", "chord", "length", length)
     d = checked(reader, t, "body", "cp_cm_distance", "length", None)
-    inertia = read_inertia(reader, t, mass, length, radius)
+    moments, products = read_inertia(reader, t, mass, length, radius)
     aero, aero_resolved = read_sixdof_aero(reader, t["aero"], d, length)
     with core_errors("body"):
-        body = RigidBody(mass, inertia, area, span, chord, aero)
+        body = RigidBody(
+            mass, moments, aero, reference_area=area, span=span, chord=chord, products=products
+        )
     resolved = {
         **({} if preset is None else {"preset": preset}),
         "name": reader.string(t, "body", "name", "body"),
@@ -72,7 +75,7 @@ def read_rigid_body(reader: Reader, data) -> tuple[RigidBody, dict]:
         "length": length,
         **({} if radius is None else {"radius": radius}),
         "reference_area": area,
-        "inertia": inertia.tolist(),
+        "inertia": np.asarray(body.inertia).tolist(),
         "span": span,
         "chord": chord,
         **({} if d is None else {"cp_cm_distance": d}),
@@ -100,42 +103,44 @@ def _radius(radius, key: str) -> float:
     return radius
 
 
-def read_inertia(reader: Reader, t: dict, mass, length, radius) -> np.ndarray:
-    """The (3, 3) inertia tensor [kg m^2] of [body] (module docstring), checked by
-    `check_inertia`."""
+def read_inertia(reader: Reader, t: dict, mass, length, radius):
+    """(moments (Ixx, Iyy, Izz), products (Ixy, Ixz, Iyz)) [kg m^2] of [body] (module
+    docstring); `RigidBody` checks that the tensor is physical."""
     given = [key for key in COMPONENTS if key in t]
-    if isinstance(t.get("inertia"), list):
-        if given:
-            raise ConfigError(
-                f"body.inertia is a tensor and body.{given[0]} is given too: give the tensor or "
-                "its components, not both",
-                key=f"body.{given[0]}",
-            )
-        tensor = matrix(reader, t, "body", "inertia", "inertia")
-        _check_tensor_entries(tensor)
-    else:
-        tensor = _tensor_from_components(reader, t, mass, length, radius)
-    check_inertia(tensor)
     reader.units["body.inertia"] = "kg m^2"
-    return tensor
-
-
-def _check_tensor_entries(tensor: np.ndarray) -> None:
-    """Symmetry and the range of each entry (diagonal: body.Ixx...; off: body.Ixy...)."""
-    for axes, (i, j) in _INDEX.items():
-        key = f"body.inertia[{i}][{j}]"
+    if not isinstance(t.get("inertia"), list):
+        return _from_components(reader, t, mass, length, radius)
+    if given:
+        raise ConfigError(
+            f"body.inertia is a tensor and body.{given[0]} is given too: give the tensor or "
+            "its components, not both",
+            key=f"body.{given[0]}",
+        )
+    tensor = matrix(reader, t, "body", "inertia", "inertia")
+    for i, j in _INDEX.values():
         if tensor[i, j] != tensor[j, i]:
             raise ConfigError(
-                f"{key} = {tensor[i, j]!r} kg m^2 and body.inertia[{j}][{i}] = "
+                f"body.inertia[{i}][{j}] = {tensor[i, j]!r} kg m^2 and body.inertia[{j}][{i}] = "
                 f"{tensor[j, i]!r} kg m^2: the inertia tensor must be symmetric",
                 key="body.inertia",
             )
-        range_checked(key, tensor[i, j], row=f"body.I{axes}")
+        row = "body.inertia" if i == j else "body.products_of_inertia"
+        range_checked(f"body.inertia[{i}][{j}]", tensor[i, j], row=row)
+    moments = np.diag(tensor).copy()
+    return moments, 0.0 - np.array([tensor[0, 1], tensor[0, 2], tensor[1, 2]])
 
 
-def _tensor_from_components(reader: Reader, t: dict, mass, length, radius) -> np.ndarray:
-    """The tensor of body.Ixx ... body.Iyz and a scalar body.inertia (Iyy = Izz), defaults
-    from the solid cylinder."""
+def _component(reader: Reader, t: dict, key: str):
+    """body.`key` [kg m^2] checked against body.inertia (moments) or body.products_of_inertia,
+    or None."""
+    value = reader.quantity(t, "body", key, "inertia", None)
+    row = "body.inertia" if key in ("Ixx", "Iyy", "Izz") else "body.products_of_inertia"
+    return None if value is None else range_checked(f"body.{key}", value, t[key], row=row)
+
+
+def _from_components(reader: Reader, t: dict, mass, length, radius):
+    """Moments and products of body.Ixx ... body.Iyz and a scalar body.inertia (Iyy = Izz),
+    the moments' defaults from the solid cylinder."""
     transverse = checked(reader, t, "body", "inertia", "inertia", None)
     both = [key for key in ("Iyy", "Izz") if key in t]
     if transverse is not None and both:
@@ -144,41 +149,19 @@ def _tensor_from_components(reader: Reader, t: dict, mass, length, radius) -> np
             f"body.{both[0]} are both given: give one",
             key=f"body.{both[0]}",
         )
-    value = {key: checked(reader, t, "body", key, "inertia", None) for key in COMPONENTS}
-    for key in ("Ixx", "Iyy", "Izz"):
-        if value[key] is None:
-            reader.derived.add(f"body.{key}")
+    value = {key: _component(reader, t, key) for key in COMPONENTS}
     if value["Ixx"] is None:
-        value["Ixx"] = range_checked("body.Ixx", 0.5 * mass * _radius(radius, "Ixx") ** 2)
+        value["Ixx"] = range_checked(
+            "body.Ixx", 0.5 * mass * _radius(radius, "Ixx") ** 2, row="body.inertia"
+        )
     for key in ("Iyy", "Izz"):
         if value[key] is None and transverse is not None:
             value[key] = transverse
         elif value[key] is None:
             pitch = default_pitch_inertia(mass, length, _radius(radius, key))
-            value[key] = range_checked(f"body.{key}", pitch)
-    tensor = np.zeros((3, 3))
-    for axes, (i, j) in _INDEX.items():
-        entry = value[f"I{axes}"] or 0.0
-        tensor[i, j] = tensor[j, i] = entry if i == j else -entry
-    return tensor + 0.0  # no negative zeros
-
-
-def check_inertia(tensor: np.ndarray) -> None:
-    """`ConfigError` unless the symmetric tensor is positive definite and its principal moments
-    satisfy the triangle inequality (each at most the sum of the other two: a real body)."""
-    moments = np.linalg.eigvalsh(tensor)
-    shown = ", ".join(f"{m:.6g}" for m in moments)
-    problem = None
-    if moments[0] <= 0.0:
-        problem = "is not positive definite"
-    elif moments[2] > (moments[0] + moments[1]) * (1.0 + 1e-12):
-        problem = "breaks the triangle inequality (the largest exceeds the sum of the others)"
-    if problem is not None:
-        raise ConfigError(
-            f"body.inertia = {tensor.tolist()} kg m^2 {problem}: its principal moments are "
-            f"[{shown}] kg m^2; they must be positive and each at most the sum of the other two",
-            key="body.inertia",
-        )
+            value[key] = range_checked(f"body.{key}", pitch, row="body.inertia")
+    moments = np.array([value[key] for key in COMPONENTS[:3]])
+    return moments, np.array([value[key] or 0.0 for key in COMPONENTS[3:]])
 
 
 def read_sixdof_aero(reader: Reader, data, cp_cm_distance, length):
@@ -201,7 +184,7 @@ def read_sixdof_aero(reader: Reader, data, cp_cm_distance, length):
     if model == "daveml":
         t = reader.table(data, path, ("model", "file"), required=("file",), context=context)
         file = reader.file(t, path, "file")
-        return DaveMLAero(_load_daveml(file)), {"model": model, "file": str(file)}
+        return _daveml_aero(file), {"model": model, "file": str(file)}
     planar = {key: value for key, value in data.items() if key != "Clp"}
     aero, resolved = read_aero(reader, planar, cp_cm_distance, length)
     Clp = checked(reader, data, path, "Clp", "dimensionless", 0.0)
@@ -209,15 +192,17 @@ def read_sixdof_aero(reader: Reader, data, cp_cm_distance, length):
         return AxisymmetricAero(aero, Clp=Clp), {**resolved, "Clp": Clp}
 
 
-def _load_daveml(file):
-    """The parsed DAVE-ML function of `file` by `debrisjax.io.load_daveml`, where this version
-    has it."""
+def _daveml_aero(file):
+    """`debrisjax.sixdof.DaveMLAero` of the DAVE-ML file read by `debrisjax.io.load_daveml`,
+    where this version has both."""
     load = getattr(importlib.import_module(__package__), "load_daveml", None)
-    if load is None:
+    aero = getattr(sixdof, "DaveMLAero", None)
+    if load is None or aero is None:
         raise ConfigError(
             "body.aero.model = 'daveml': this version has no DAVE-ML reader "
-            "(debrisjax.io.load_daveml); use model 'constant' or a planar model",
+            "(debrisjax.io.load_daveml, debrisjax.sixdof.DaveMLAero); use model 'constant' or "
+            "a planar model",
             key="body.aero.model",
         )
     with core_errors("body.aero.file"):
-        return load(file)
+        return aero(load(file))

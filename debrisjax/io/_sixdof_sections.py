@@ -7,10 +7,11 @@ velocity at release (the wind at the release altitude is added to give the Earth
 
 import math
 
+import jax.numpy as jnp
 import numpy as np
 
 from .._config_error import ConfigError, core_errors
-from ..sixdof import SixDofInitial, WindNED
+from ..sixdof import SixDofInitial, WindNED, euler_angles, rotation_matrix
 from ._checked import checked, range_checked, vector
 from ._schema import Reader
 from ._unit_csv import read_columns
@@ -83,7 +84,7 @@ def read_sixdof_initial(reader: Reader, data, site: dict, wind: WindNED):
     with core_errors("initial"):
         initial = SixDofInitial(
             site["latitude"], site["longitude"], value["altitude"], velocity_ned, euler, rates,
-            azimuth=site["heading"],
+            heading=site["heading"],
         )  # fmt: skip
     for key, unit in (("velocity_ned", "m/s"), ("euler", "rad"), ("rates", "rad/s")):
         reader.units[f"initial.{key}"] = unit
@@ -150,12 +151,7 @@ def _attitude(t: dict, value: dict, gamma: float, heading: float) -> np.ndarray:
                 "(it is normalised)",
                 key="initial.quaternion",
             )
-        with core_errors("initial.quaternion"):
-            return np.asarray(
-                SixDofInitial.from_quaternion(
-                    0.0, 0.0, 1.0, np.zeros(3), q / norm, np.zeros(3)
-                ).euler
-            )
+        return np.asarray(euler_angles(rotation_matrix(jnp.asarray(q / norm))))
     alpha = value["angle_of_attack"] or 0.0
     return np.array([heading, gamma + alpha, 0.0])
 
@@ -203,11 +199,17 @@ def read_wind_ned(reader: Reader, data, heading: float) -> tuple[WindNED, dict]:
         )
         ned = {"north": -speed * math.cos(source), "east": -speed * math.sin(source), "down": 0.0}
     else:
-        ned = {axis: checked(reader, t, "wind", axis, "speed", 0.0) for axis in _AXES}
+        ned = {axis: _constant(reader, t, axis) for axis in _AXES}
     for axis in _AXES:
         reader.units[f"wind.{axis}"] = "m/s"
     with core_errors("wind"):
         return WindNED.constant(**ned), ned
+
+
+def _constant(reader: Reader, t: dict, axis: str) -> float:
+    """wind.`axis` [m/s] (default 0), checked against the range of wind.speed."""
+    value = reader.quantity(t, "wind", axis, "speed", 0.0)
+    return range_checked(f"wind.{axis}", value, t.get(axis), row="wind.speed")
 
 
 def _profile_arrays(reader: Reader, t: dict) -> dict[str, np.ndarray]:
@@ -239,7 +241,8 @@ def _profile(columns: dict[str, np.ndarray], key: str) -> WindNED:
     altitudes strictly increasing."""
     for name, values in columns.items():
         label = f"wind.{name}" if key == "wind" else f"{key} column {name}"
-        range_checked(label, values, row=f"wind.profile.{name}")
+        row = "wind.profile.altitude" if name == "altitude" else "wind.profile.speed"
+        range_checked(label, values, row=row)
     steps = np.diff(columns["altitude"])
     if np.any(steps <= 0.0):
         raise ConfigError(
