@@ -5,19 +5,62 @@ import copy
 import json
 import math
 import re
+import tomllib
 
 import numpy as np
 import pytest
 
 import debrisjax as dj
 from debrisjax.cli import main
-from debrisjax.io import ConfigError, load_scenario, read_toml, scenario_from_dict
+from debrisjax.io import ConfigError, load_scenario, scenario_from_dict
 from debrisjax.scenario import SixDofScenario
 from debrisjax.sixdof import AxisymmetricAero, ConstantAero, FlatEarth, WGS84Earth
 
 EXAMPLE = dj.io.default_config_path().with_name("sixdof.toml")
-DATA = read_toml(EXAMPLE)
-SCENARIO = load_scenario(EXAMPLE)
+BASE = """
+[site]
+latitude = "5.236 deg"
+longitude = "-52.775 deg"
+altitude = "0 m"
+heading = "93 deg"
+
+[body]
+name = "finned motor case"
+mass = "40 kg"
+length = "1.6 m"
+radius = "0.12 m"
+Ixx = "0.55 kg*m^2"
+Iyy = "8.8 kg*m^2"
+Izz = "8.8 kg*m^2"
+Ixz = "0.04 kg*m^2"
+cp_cm_distance = "0.05 m"
+
+[body.aero]
+model = "full_circle"
+CD0 = 0.5
+CL_alpha = 3.0
+CW = 10.2
+CMq = -30.0
+Clp = -0.4
+
+[initial]
+altitude = "20 km"
+speed = "600 m/s"
+flight_path_angle = "25 deg"
+angle_of_attack = "20 deg"
+rates = ["20 deg/s", "60 deg/s", "-15 deg/s"]
+
+[wind]
+altitude = ["0 km", "2 km", "10 km", "16 km", "25 km"]
+north = ["-2 m/s", "-3 m/s", "-4 m/s", "-3 m/s", "-1 m/s"]
+east = ["-6 m/s", "-9 m/s", "-12 m/s", "-18 m/s", "-8 m/s"]
+
+[simulation]
+model = "sixdof"
+"""
+"""A finned body: the planar full-circle aero as `AxisymmetricAero`, the default attitude."""
+DATA = tomllib.loads(BASE)
+SCENARIO = scenario_from_dict(DATA, EXAMPLE.parent, default_name="base")
 
 
 def _config(**changes) -> dict:
@@ -39,7 +82,18 @@ def _load(**changes):
     return scenario_from_dict(_config(**changes), EXAMPLE.parent)
 
 
-def test_example_resolves_units_and_defaults():
+def test_the_example_panel():
+    s = load_scenario(EXAMPLE)
+    assert isinstance(s, SixDofScenario) and isinstance(s.body.aero, ConstantAero)
+    assert s.name == "interstage-panel" and float(s.body.aero.CD) == 1.0
+    np.testing.assert_array_equal(
+        np.asarray(s.body.inertia), [[4.8, 0.0, -0.08], [0.0, 2.14, 0.0], [-0.08, 0.0, 6.85]]
+    )
+    np.testing.assert_allclose(s.resolved["initial"]["euler"], np.radians([93, 40, 5]))
+    assert (s.resolved["body"]["span"], s.resolved["body"]["chord"]) == (1.2, 0.8)
+
+
+def test_base_resolves_units_and_defaults():
     s, r = SCENARIO, SCENARIO.resolved
     assert isinstance(s, SixDofScenario) and s.model == "sixdof"
     assert isinstance(s.environment.earth, WGS84Earth)
@@ -191,14 +245,14 @@ REFUSALS = [
         ["1.658062789", "[-1.5708, 1.5708] rad", "'95 deg'"],
     ),
     ({"site.longitude": None}, "site.longitude", ["missing"]),
-    ({"site.heading": "-10 deg"}, "site.heading", ["[0, 6.28319] rad"]),
+    ({"site.heading": "1e5 deg"}, "site.heading", ["[-1000, 1000] rad", "'1e5 deg'"]),
     ({"site.azimuth": "10 deg"}, "site.azimuth", ["not both"]),
     ({"site.altitude": 5.0, "simulation.ground_altitude": 10.0}, "site.altitude", ["differ"]),
     ({"earth.model": "round"}, "earth.model", ["'wgs84', 'flat'"]),
     ({"body.Ixx": "-1 kg*m^2"}, "body.Ixx", ["-1.0 kg m^2", "[1e-18, 1e+16] kg m^2"]),
     ({"body.Ixy": "1e17 kg*m^2"}, "body.Ixy", ["[-1e+16, 1e+16] kg m^2"]),
-    (_TRIANGLE, "body.inertia", ["triangle inequality", "[8.8, 8.8, 20]"]),
-    (_NOT_DEFINITE, "body.inertia", ["not positive definite"]),
+    (_TRIANGLE, "body.inertia", ["A + B >= C", "principal moments [8.8, 8.8, 20.0]"]),
+    (_NOT_DEFINITE, "body.inertia", ["positive definite", "principal moments [-1.80694"]),
     ({"body.inertia": [[1, 0, 0], [0.5, 1, 0], [0, 0, 1]]}, "body.Ixx", ["not both"]),
     ({"body.span": "0 m"}, "body.span", ["[0.0001, 1000] m"]),
     (
@@ -221,7 +275,7 @@ REFUSALS = [
         "initial.quaternion",
         ["norm"],
     ),
-    ({"initial.heading": "400 deg"}, "initial.heading", ["[0, 6.28319] rad"]),
+    ({"initial.heading": "1e5 deg"}, "initial.heading", ["[-1000, 1000] rad"]),
     ({"wind.speed": 3.0}, "wind", ["one form"]),
     ({"wind.north": [1, 2]}, "wind.north", ["array of 5"]),
     ({"wind.altitude": [0, 2000, 2000, 16000, 25000]}, "wind", ["increase strictly"]),

@@ -259,7 +259,7 @@ def _simulate_sixdof(scenario, args, figures) -> int:
         raise ConfigError(
             "--animate: the animation is drawn for planar falls only", key="--animate"
         )
-    flight = scenario.simulate()
+    flight = _cached_sixdof_simulation(scenario)
     summary = sixdof_summary_dict(flight, scenario)
     paths = write_sixdof_results(args.out, flight, scenario)
     if figures is not None:
@@ -280,6 +280,16 @@ def _simulate_sixdof(scenario, args, figures) -> int:
         print(f"simulation failed: status {summary['status']} (no ground impact)", file=sys.stderr)
         return 1
     return 0
+
+
+def _cached_sixdof_simulation(scenario):
+    """`scenario.simulate()` of a `SixDofScenario`, its traced program from disk on warm
+    starts (as `_cached_simulation`)."""
+    from debrisjax._export_cache import call
+    from debrisjax.sixdof import simulate_sixdof
+
+    keywords = scenario.simulate_keywords()
+    return call(simulate_sixdof, scenario.body, scenario.initial, scenario.environment, **keywords)
 
 
 def _cached_simulation(scenario):

@@ -75,7 +75,7 @@ def read_rigid_body(reader: Reader, data) -> tuple[RigidBody, dict]:
         "length": length,
         **({} if radius is None else {"radius": radius}),
         "reference_area": area,
-        "inertia": np.asarray(body.inertia).tolist(),
+        "inertia": (np.asarray(body.inertia) + 0.0).tolist(),  # no negative zeros
         "span": span,
         "chord": chord,
         **({} if d is None else {"cp_cm_distance": d}),

@@ -38,17 +38,21 @@ class SixDofScenario:
     batch_index: None = None
     """Always `None`: a 6-DOF config holds one body (as `Scenario.batch_index`)."""
 
+    def simulate_keywords(self) -> dict:
+        """The keywords of `simulate_sixdof` that [simulation] sets, the trajectory sampled
+        every `output_step` [s]."""
+        return dict(
+            solver=self.solver,
+            rtol=self.rtol,
+            atol=self.atol,
+            max_time=self.max_time,
+            saveat=self.output_step,
+            max_steps=self.max_steps,
+        )
+
     def simulate(self) -> SixDofFlight:
-        """Run `simulate_sixdof`, sampling the trajectory every `output_step` [s]."""
+        """Run `simulate_sixdof` with `simulate_keywords()`."""
         with core_errors("simulation"):
             return simulate_sixdof(
-                self.body,
-                self.initial,
-                self.environment,
-                solver=self.solver,
-                rtol=self.rtol,
-                atol=self.atol,
-                max_time=self.max_time,
-                saveat=self.output_step,
-                max_steps=self.max_steps,
+                self.body, self.initial, self.environment, **self.simulate_keywords()
             )
