@@ -128,6 +128,9 @@ the 6-DOF config's inertia components body.Ixx ... body.Iyz are checked against
 `simulation.ground_altitude` are further bounded by `Environment.release_range` (above the
 ground, at most the atmosphere model's top) and `Environment.ground_range`."""
 
+CONFIG_ONLY_KEYS = ("site.altitude", "initial.heading", "initial.quaternion", "wind.direction_from")
+"""Keys that only the config reader checks (6-DOF configs): no core object holds them."""
+
 INPUT_KEYS: tuple[str, ...] = tuple(RANGES)
 """The keys in a fixed order: `Impact.invalid_input` indexes this tuple (-1: none)."""
 

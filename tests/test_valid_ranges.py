@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import debrisjax as dj
-from debrisjax._ranges import INPUT_KEYS, RANGES, Checked, check, under
+from debrisjax._ranges import CONFIG_ONLY_KEYS, INPUT_KEYS, RANGES, Checked, check, under
 from debrisjax.dynamics import AbstractModel, PlanarModel
 from debrisjax.io import ConfigError, load_scenario, scenario_from_dict
 
@@ -112,7 +112,8 @@ def _set(inputs, path, value):
 
 def test_every_key_in_the_table_is_walked():
     walked = {f.key for case in CASES for f in _fields(_traced(case))}
-    assert walked == set(RANGES) - {"simulation.output_step"}  # output times are not traced
+    untraced = {"simulation.output_step", *CONFIG_ONLY_KEYS}  # output times, config-only keys
+    assert walked == set(RANGES) - untraced
 
 
 @pytest.mark.parametrize("case", list(CASES))

@@ -22,9 +22,11 @@ Schema (a plain number is SI; a string carries units, e.g. "10 km", "30 deg"):
                   density_scale = 1 multiplies the model's density (all models)
     [wind]        speed (constant, default 0) or profile (CSV: altitude [m], speed [m/s])
     [simulation]  model = "planar" | "freefall" | "freefall_third_order" (branch = "physical"
-                  | "plus" | "minus", third order only), solver = "tsit5", rtol = 1e-8, atol = 1e-8,
-                  max_time = "1 h", output_step = "0.1 s", gravity = "constant" | "inverse_square",
-                  ground_altitude = 0, max_steps = 65536
+                  | "plus" | "minus", third order only) | "sixdof" (a `SixDofScenario`; its
+                  keys, [earth] among them: `debrisjax.io._sixdof_config`), solver = "tsit5",
+                  rtol = 1e-8, atol = 1e-8, max_time = "1 h", output_step = "0.1 s",
+                  gravity = "constant" | "inverse_square", ground_altitude = 0,
+                  max_steps = 65536
     [site]        latitude, longitude, azimuth = 0 (of the downrange axis, from north,
                   clockwise): places impact points on the WGS84 ellipsoid
     [dispersion]  a distribution for any key of `Scenario.parameters()`: see

@@ -11,15 +11,18 @@
                   planar model, or velocity_ned = [n, e, d] (Earth-relative); the attitude:
                   euler = [yaw, pitch, roll] or quaternion = [w, x, y, z] (body vs local NED),
                   default (heading, flight_path_angle + angle_of_attack, 0); body rates
-                  rates = [p, q, r] vs inertial space, default (0, pitch_rate, 0); x refused
+                  rates = [p, q, r] vs inertial space, default (0, pitch_rate, 0); x: only 0
+                  (the release is above the site; downrange is measured from it)
     [body]        mass, length, radius, reference_area (default pi r^2), inertia tensor or
                   Ixx ... Iyz (`debrisjax.io._sixdof_body`), span and chord (default length)
     [body.aero]   a planar model (full_circle | linear | table, + Clp) -> AxisymmetricAero;
                   "constant" (CD, CY, CL, Cl, Cm, Cn, Clp, Clr, Cmq, Cnp, Cnr) -> ConstantAero;
                   "daveml" (file) -> DaveMLAero (with `debrisjax.io.load_daveml`)
     [atmosphere]  as for planar
-    [wind]        north, east, down | speed (+ direction_from) | altitude = [...] with arrays
-                  north, east, down | file (CSV: altitude, north, east, down [units])
+    [wind]        one of: constant north, east, down [m/s]; speed (+ direction_from, the
+                  azimuth the wind blows from; default: blowing along the heading, as the
+                  planar wind); a profile altitude = [...] with arrays north, east, down
+                  (default zeros); file (CSV: altitude, north, east, down, units in brackets)
     [simulation]  model = "sixdof", solver, rtol, atol, max_time, output_step, max_steps;
                   gravity (flat Earth only), ground_altitude (= site.altitude)
 

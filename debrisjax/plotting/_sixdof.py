@@ -24,7 +24,7 @@ def _track_figure(c: dict) -> Figure:
     lat, lon = np.degrees(c["latitude"]), np.degrees(c["longitude"])
     track.plot(lon, lat, color="C0", label="ground track")
     track.plot(lon[:1], lat[:1], "o", color="C2", label="release")
-    label = f"impact ({lat[-1]:.5f}°, {lon[-1]:.5f}°, t = {t[-1]:.2f} s)"
+    label = f"last sample ({lat[-1]:.5f}°, {lon[-1]:.5f}°, t = {t[-1]:.2f} s)"
     track.plot(lon[-1:], lat[-1:], "X", color="C3", markersize=9, label=label)
     track.set_aspect(1.0 / max(np.cos(np.radians(lat[0])), 1e-3), adjustable="datalim")
     track.set_xlabel("longitude [deg]")
@@ -42,6 +42,14 @@ _ATTITUDE_PANELS = [
 ]
 
 
+def _unjoined(degrees: np.ndarray) -> np.ndarray:
+    """`degrees` with NaN after each wrap of an angle (a jump over 180 deg), so that the line
+    is not drawn across the plot at the wrap."""
+    out = np.array(degrees, float)
+    out[1:][np.abs(np.diff(out)) > 180.0] = np.nan
+    return out
+
+
 def _attitude_figure(c: dict) -> Figure:
     """Euler angles (yaw, pitch, roll) and body rates (p, q, r) [deg, deg/s] against time."""
     figure = Figure(figsize=(12, 6))
@@ -49,7 +57,7 @@ def _attitude_figure(c: dict) -> Figure:
     axes = figure.subplots(2, 1, sharex=True)
     for ax, (names, label) in zip(axes, _ATTITUDE_PANELS, strict=True):
         for name in names:
-            ax.plot(c["t"], np.degrees(c[name]), label=name.replace("_", " "), linewidth=1.0)
+            ax.plot(c["t"], _unjoined(np.degrees(c[name])), label=name.replace("_", " "), lw=1.0)
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize="small")
