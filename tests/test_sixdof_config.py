@@ -132,6 +132,13 @@ def test_resolved_is_a_valid_config():
     assert again.resolved == SCENARIO.resolved
 
 
+def test_the_chord_is_the_moment_reference_length_of_a_planar_aero_model():
+    """AxisymmetricAero refers every moment to the chord: CM_alpha from cp_cm_distance d is
+    -CL_alpha d / chord, not / length."""
+    s = _load(**{"body.chord": "0.8 m"})
+    assert s.resolved["body"]["aero"]["CM_alpha"] == pytest.approx(-3.0 * 0.05 / 0.8)
+
+
 def test_default_inertia_is_the_planar_solid_cylinder():
     s = _load(**{f"body.{k}": None for k in ("Ixx", "Iyy", "Izz", "Ixz")})
     m, l, r = 40.0, 1.6, 0.12

@@ -28,6 +28,7 @@ from ._geodetic_formats import to_kml as to_kml
 from ._geodetic_formats import write_geojson as write_geojson
 from ._geodetic_formats import write_kml as write_kml
 from ._memory import check_fits as check_fits
+from ._model_choice import planar_only as planar_only
 from ._safety_config import load_safety_config as load_safety_config
 from ._safety_config import safety_config_from_dict as safety_config_from_dict
 from ._safety_report import safety_rows as safety_rows
@@ -39,7 +40,6 @@ from ._sample_store import SampleStore as SampleStore
 from ._sample_store import read_manifest as read_manifest
 from ._sample_store import read_samples as read_samples
 from ._schema import flatten as flatten
-from ._sixdof_config import planar_only as planar_only
 from ._sixdof_writers import sixdof_columns as sixdof_columns
 from ._sixdof_writers import sixdof_summary_dict as sixdof_summary_dict
 from ._sixdof_writers import write_sixdof_results as write_sixdof_results

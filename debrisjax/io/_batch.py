@@ -7,7 +7,7 @@ import re
 from .._config_error import ConfigError
 from ..scenario import Scenario
 from ._config import default_config_path, read_toml, scenario_from_dict
-from ._sixdof_config import is_sixdof
+from ._model_choice import is_sixdof
 
 BATCH_CHUNK = 256
 """Bodies of a batch solved per vmapped call."""

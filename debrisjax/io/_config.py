@@ -57,9 +57,9 @@ from ..scenario import (
 from ._calibration_config import read_calibration, with_fitted_dispersion, with_values
 from ._dispersion import read_dispersion
 from ._files import read_text
+from ._model_choice import is_sixdof
 from ._schema import MAX_DEPTH, Reader, check_depth
 from ._sections import check_altitudes, read_atmosphere, read_body, read_initial, read_wind
-from ._sixdof_config import is_sixdof, sixdof_scenario
 
 TOP_KEYS = (
     "name",
@@ -133,6 +133,8 @@ def scenario_from_dict(
     reader = Reader(pathlib.Path(base_dir))
     check_depth(data, "config")
     if is_sixdof(data):
+        from ._sixdof_config import sixdof_scenario  # the 6-DOF core on first use
+
         sim = read_simulation(reader, data["simulation"])
         return sixdof_scenario(reader, data, sim, default_name)
     if "calibration" in data:

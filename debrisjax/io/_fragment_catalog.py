@@ -27,8 +27,8 @@ from .._config_error import ConfigError
 from ..distributions import LogNormal, TruncatedNormal, Uniform
 from ..safety import RELEASE_KEYS, Breakup, Fixed, FragmentClass, Maxwell
 from ._config import read_simulation, scenario_from_dict
+from ._model_choice import planar_only
 from ._schema import Reader
-from ._sixdof_config import planar_only
 
 DELTA_V = {
     "maxwell": ("sigma",),

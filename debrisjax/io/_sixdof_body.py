@@ -58,12 +58,11 @@ def read_rigid_body(reader: Reader, data) -> tuple[RigidBody, dict]:
         area = range_checked(
             "body.reference_area", math.pi * _radius(radius, "reference_area") ** 2
         )
-        reader.derived.add("body.reference_area")
     span = checked(reader, t, "body", "span", "length", length)
     chord = checked(reader, t, "body", "chord", "length", length)
     d = checked(reader, t, "body", "cp_cm_distance", "length", None)
     moments, products = read_inertia(reader, t, mass, length, radius)
-    aero, aero_resolved = read_sixdof_aero(reader, t["aero"], d, length)
+    aero, aero_resolved = read_sixdof_aero(reader, t["aero"], d, chord)
     with core_errors("body"):
         body = RigidBody(
             mass, moments, aero, reference_area=area, span=span, chord=chord, products=products
@@ -164,10 +163,12 @@ def _from_components(reader: Reader, t: dict, mass, length, radius):
     return moments, np.array([value[key] or 0.0 for key in COMPONENTS[3:]])
 
 
-def read_sixdof_aero(reader: Reader, data, cp_cm_distance, length):
+def read_sixdof_aero(reader: Reader, data, cp_cm_distance, chord):
     """[body.aero] of a 6-DOF config -> (aero model, resolved table): a planar model
-    (`AXISYMMETRIC_MODELS`, plus its roll damping Clp) as `AxisymmetricAero`, "constant"
-    (`CONSTANT_AERO_KEYS`) as `ConstantAero`, or "daveml" (`file`) as `DaveMLAero`."""
+    (`AXISYMMETRIC_MODELS`, plus its roll damping Clp) as `AxisymmetricAero`, whose moments
+    all take the chord as reference length (CM_alpha from cp_cm_distance d: -CL_alpha d /
+    chord); "constant" (`CONSTANT_AERO_KEYS`) as `ConstantAero`; or "daveml" (`file`) as
+    `DaveMLAero`."""
     path = "body.aero"
     if not isinstance(data, dict):
         reader.table(data, path, ())  # raises: not a table
@@ -186,7 +187,7 @@ def read_sixdof_aero(reader: Reader, data, cp_cm_distance, length):
         file = reader.file(t, path, "file")
         return _daveml_aero(file), {"model": model, "file": str(file)}
     planar = {key: value for key, value in data.items() if key != "Clp"}
-    aero, resolved = read_aero(reader, planar, cp_cm_distance, length)
+    aero, resolved = read_aero(reader, planar, cp_cm_distance, chord)
     Clp = checked(reader, data, path, "Clp", "dimensionless", 0.0)
     with core_errors(path):
         return AxisymmetricAero(aero, Clp=Clp), {**resolved, "Clp": Clp}

@@ -15,7 +15,8 @@
                   (the release is above the site; downrange is measured from it)
     [body]        mass, length, radius, reference_area (default pi r^2), inertia tensor or
                   Ixx ... Iyz (`debrisjax.io._sixdof_body`), span and chord (default length)
-    [body.aero]   a planar model (full_circle | linear | table, + Clp) -> AxisymmetricAero;
+    [body.aero]   a planar model (full_circle | linear | table, + Clp) -> AxisymmetricAero
+                  (chord: the reference length of all its moments, CM_alpha = -CL_alpha d / c);
                   "constant" (CD, CY, CL, Cl, Cm, Cn, Clp, Clr, Cmq, Cnp, Cnr) -> ConstantAero;
                   "daveml" (file) -> DaveMLAero (with `debrisjax.io.load_daveml`)
     [atmosphere]  as for planar
@@ -30,7 +31,7 @@
 """
 
 from .._config_error import ConfigError, core_errors
-from ..scenario import GRAVITY_MODELS, SIXDOF_MODEL, SixDofScenario
+from ..scenario import GRAVITY_MODELS, SixDofScenario
 from ..sixdof import FlatEarth, SixDofEnvironment, WGS84Earth
 from ._schema import Reader
 from ._sections import check_altitudes, read_atmosphere
@@ -40,12 +41,6 @@ from ._sixdof_sections import read_sixdof_initial, read_sixdof_site, read_wind_n
 SIXDOF_TOP_KEYS = ("name", "body", "initial", "atmosphere", "wind", "simulation", "site", "earth")
 EARTH_MODELS = ("wgs84", "flat")
 _PLANAR_ONLY = {"dispersion": "[dispersion]", "calibration": "[calibration]"}
-
-
-def is_sixdof(data) -> bool:
-    """Whether the parsed config names `[simulation] model = "sixdof"`."""
-    sim = data.get("simulation") if isinstance(data, dict) else None
-    return isinstance(sim, dict) and sim.get("model") == SIXDOF_MODEL
 
 
 def sixdof_scenario(reader: Reader, data: dict, sim: dict, default_name: str) -> SixDofScenario:
@@ -150,14 +145,3 @@ def _earth(model: str, table: dict, sim: dict, site: dict):
         return WGS84Earth()
     gravity = GRAVITY_MODELS[sim["gravity"]]()
     return FlatEarth(gravity=gravity, latitude=site["latitude"], longitude=site["longitude"])
-
-
-def planar_only(scenario, command: str):
-    """`scenario` if it is planar, else `ConfigError`: `command` runs the planar models only."""
-    if scenario.model == SIXDOF_MODEL:
-        raise ConfigError(
-            f"simulation.model = 'sixdof': `debrisjax {command}` runs the planar models only; "
-            "`debrisjax simulate` and `validate` run 6-DOF configs",
-            key="simulation.model",
-        )
-    return scenario

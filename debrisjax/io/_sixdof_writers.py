@@ -2,25 +2,33 @@
 resolved config) and `trajectory.csv` (the `debrisjax.sixdof.OBSERVABLES`, SI)."""
 
 import pathlib
+import typing
 
 import numpy as np
 
 from .._status import status_label
-from ..sixdof import OBSERVABLES, SixDofFlight, SixDofTrajectory
 from ._writers import write_columns_csv, write_json
 
-TRAJECTORY_COLUMNS = {"t": "s", **{name: unit for name, (unit, _) in OBSERVABLES.items()}}
-"""The columns of a 6-DOF trajectory.csv and their SI units: time, then `OBSERVABLES`."""
+if typing.TYPE_CHECKING:  # the 6-DOF core is imported on first use: planar runs start faster
+    from ..sixdof import SixDofFlight, SixDofTrajectory
 
 
-def sixdof_columns(trajectory: SixDofTrajectory) -> dict[str, np.ndarray]:
+def trajectory_columns() -> dict[str, str]:
+    """The columns of a 6-DOF trajectory.csv and their SI units: time, then
+    `debrisjax.sixdof.OBSERVABLES`."""
+    from ..sixdof import OBSERVABLES
+
+    return {"t": "s", **{name: unit for name, (unit, _) in OBSERVABLES.items()}}
+
+
+def sixdof_columns(trajectory: "SixDofTrajectory") -> dict[str, np.ndarray]:
     """The valid rows (up to impact) of one unbatched trajectory: `t` and every observable."""
     keep = np.asarray(trajectory.valid)
     arrays = {"t": trajectory.t, **trajectory.columns}
     return {name: np.asarray(values)[keep] for name, values in arrays.items()}
 
 
-def sixdof_summary_dict(flight: SixDofFlight, scenario) -> dict:
+def sixdof_summary_dict(flight: "SixDofFlight", scenario) -> dict:
     """The content of a 6-DOF `summary.json`: the impact (each key names its unit), the
     solver's step count, `debrisjax_version` and `config` (the resolved config)."""
     from .. import __version__
@@ -50,12 +58,12 @@ def sixdof_summary_dict(flight: SixDofFlight, scenario) -> dict:
     }
 
 
-def write_sixdof_results(out_dir, flight: SixDofFlight, scenario) -> list[pathlib.Path]:
+def write_sixdof_results(out_dir, flight: "SixDofFlight", scenario) -> list[pathlib.Path]:
     """Write `summary.json` and `trajectory.csv` of one 6-DOF fall into `out_dir`."""
     out_dir = pathlib.Path(out_dir)
     return [
         write_json(out_dir / "summary.json", sixdof_summary_dict(flight, scenario)),
         write_columns_csv(
-            out_dir / "trajectory.csv", sixdof_columns(flight.trajectory), TRAJECTORY_COLUMNS
+            out_dir / "trajectory.csv", sixdof_columns(flight.trajectory), trajectory_columns()
         ),
     ]

@@ -2,9 +2,12 @@
 "sixdof"`), the sibling of `Scenario` with the same `simulate()`."""
 
 import dataclasses
+import typing
 
 from .._config_error import core_errors
-from ..sixdof import RigidBody, SixDofEnvironment, SixDofFlight, SixDofInitial, simulate_sixdof
+
+if typing.TYPE_CHECKING:  # the 6-DOF core is imported on first use: planar runs start faster
+    from ..sixdof import RigidBody, SixDofEnvironment, SixDofFlight, SixDofInitial
 
 SIXDOF_MODEL = "sixdof"
 """[simulation] model of the 6-DOF rigid body over a WGS-84 or flat Earth."""
@@ -22,9 +25,9 @@ class SixDofScenario:
     """
 
     name: str
-    body: RigidBody
-    initial: SixDofInitial
-    environment: SixDofEnvironment
+    body: "RigidBody"
+    initial: "SixDofInitial"
+    environment: "SixDofEnvironment"
     solver: str
     rtol: float
     atol: float
@@ -50,8 +53,10 @@ class SixDofScenario:
             max_steps=self.max_steps,
         )
 
-    def simulate(self) -> SixDofFlight:
+    def simulate(self) -> "SixDofFlight":
         """Run `simulate_sixdof` with `simulate_keywords()`."""
+        from ..sixdof import simulate_sixdof
+
         with core_errors("simulation"):
             return simulate_sixdof(
                 self.body, self.initial, self.environment, **self.simulate_keywords()
