@@ -15,6 +15,7 @@ from ._results import SixDofImpact as SixDofImpact
 from ._results import SixDofTrajectory as SixDofTrajectory
 from ._rotations import euler_angles as euler_angles
 from ._rotations import from_euler as from_euler
+from ._rotations import rotation_matrix as rotation_matrix
 from ._setup import SixDofEnvironment as SixDofEnvironment
 from ._setup import SixDofInitial as SixDofInitial
 from ._simulate import ground_offsets as ground_offsets

@@ -54,6 +54,7 @@ def simulate_sixdof(
     check("simulation.max_time", max_time)
     if is_concrete((initial.altitude, environment.ground_altitude)) and ground:
         check("initial.altitude", initial.altitude, _release_range(environment))
+    body, initial, environment = _as_arrays((body, initial, environment))
     return _simulate(
         body,
         initial,
@@ -67,6 +68,14 @@ def simulate_sixdof(
         adjoint=adjoint,
         ground=ground,
     )
+
+
+def _as_arrays(tree):
+    """Every Python number of `tree` as a float array: arguments of the compiled solve, not
+    constants of it, so that one compilation serves every body, release and environment of
+    the same structure."""
+    number = lambda x: isinstance(x, (float, int)) and not isinstance(x, bool)  # noqa: E731
+    return jax.tree_util.tree_map(lambda x: jnp.asarray(x, float) if number(x) else x, tree)
 
 
 def _release_range(env: SixDofEnvironment) -> Range:
