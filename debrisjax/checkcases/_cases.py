@@ -95,7 +95,9 @@ def _launched(north: bool) -> SixDofInitial:
 
 
 def _environment(wind: WindNED = WindNED.constant()) -> SixDofEnvironment:
-    return SixDofEnvironment(WGS84Earth(), USSA76(), wind, 0.0)
+    """WGS-84 with J2, USSA76, damping from the body rates relative to inertial space (as the
+    TM's reference runs: the aero model's `bodyAngularRate` inputs)."""
+    return SixDofEnvironment(WGS84Earth(), USSA76(), wind, 0.0, damping_rates="inertial")
 
 
 def _cases() -> dict[int, CheckCase]:

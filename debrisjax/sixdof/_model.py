@@ -47,7 +47,7 @@ class _Frame(eqx.Module):
     body_to_inertial: Float[Array, "3 3"]
     velocity_earth: Float[Array, "3"]  # Earth-relative velocity, inertial axes
     v_air: Float[Array, "3"]  # air-relative velocity, body axes
-    rates_earth: Float[Array, "3"]  # body rates relative to the Earth, body axes
+    rates_earth: Float[Array, "3"]  # body rates the damping sees (`damping_rates`), body axes
 
 
 def frame(t, state: SixDofState, env: SixDofEnvironment) -> _Frame:
@@ -58,7 +58,9 @@ def frame(t, state: SixDofState, env: SixDofEnvironment) -> _Frame:
     omega_earth = earth.earth_rate()
     velocity_earth = state.velocity - jnp.cross(omega_earth, state.position)
     v_air = body.T @ (velocity_earth - ned @ env.wind(altitude))
-    rates_earth = state.rates - body.T @ omega_earth
+    rates_earth = state.rates
+    if env.damping_rates == "earth":
+        rates_earth = rates_earth - body.T @ omega_earth
     return _Frame(latitude, longitude, altitude, ned, body, velocity_earth, v_air, rates_earth)
 
 

@@ -60,17 +60,31 @@ class SixDofInitial(eqx.Module):
         return _INITIAL
 
 
+DAMPING_RATES = ("earth", "inertial")
+
+
 class SixDofEnvironment(eqx.Module):
     """The surroundings of a 6-DOF fall: the Earth model, the atmosphere (of geodetic
-    altitude), the wind (NED, of geodetic altitude) and the ground's geodetic altitude [m]."""
+    altitude), the wind (NED, of geodetic altitude) and the ground's geodetic altitude [m].
+
+    `damping_rates`: the body rates the aerodynamic damping sees. "earth" (default): relative
+    to the air, which turns with the Earth; "inertial": relative to inertial space, the
+    convention of the NASA check cases' reference runs (AIAA S-119 `bodyAngularRate`); the
+    two differ by the Earth's rate, 7.3e-5 rad/s."""
 
     earth: AbstractEarth = WGS84Earth()
     atmosphere: AbstractAtmosphere = USSA76()
     wind: WindNED = WindNED.constant()
     ground_altitude: float | Array = 0.0
+    damping_rates: str = eqx.field(static=True, default="earth")
 
     def __check_init__(self):
         check_all(self, (_GROUND,))
+        if self.damping_rates not in DAMPING_RATES:
+            raise ValueError(
+                f"damping_rates = {self.damping_rates!r} is not valid: must be one of "
+                f"{DAMPING_RATES}"
+            )
 
     def checked_fields(self) -> tuple[Checked, ...]:
         return (
