@@ -79,3 +79,29 @@ def test_deviations_compare_angles_modulo_a_full_turn():
     found = deviations(table, reference)["eulerAngle_deg_Yaw"]
     assert found["max_abs_deviation"] == pytest.approx(0.2)
     assert found["percent_of_max_reference"] == pytest.approx(100 * 0.2 / 179.9)
+
+
+def test_checkcases_command_writes_the_tm_tables_and_the_deviations(tmp_path, capsys):
+    import json
+
+    from debrisjax.cli import main
+
+    assert main(["checkcases", "--cases", "6,1", "--out", str(tmp_path)]) == 0
+    header = (tmp_path / "case_06.csv").read_text().splitlines()[0].split(",")
+    assert header[:2] == ["time", "eiPosition_ft_X"] and "altitudeMsl_ft" in header
+    rows = np.loadtxt(tmp_path / "case_01.csv", delimiter=",", skiprows=1)
+    assert rows.shape == (301, len(header)) and rows[-1, 0] == 30.0
+    report = json.loads((tmp_path / "checkcases.json").read_text())["cases"]
+    assert sorted(report) == ["01", "06"]
+    altitude = report["06"]["deviations"]["altitudeMsl_ft"]
+    assert altitude["max_abs_deviation"] < 0.01 / FOOT
+    assert "altitudeMsl_ft" in capsys.readouterr().out
+
+
+def test_checkcases_command_refuses_an_unknown_case(tmp_path, capsys):
+    from debrisjax.cli import main
+
+    assert main(["checkcases", "--cases", "1,4", "--out", str(tmp_path)]) == 2
+    assert "--cases: '4' is not a check case: must be one of 1, 2, 3, 6, 7, 8, 9, 10" in (
+        capsys.readouterr().err
+    )

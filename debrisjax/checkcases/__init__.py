@@ -5,6 +5,7 @@ set-ups, the TM's output columns in English units, the deviations from reference
 from ._cases import CASES as CASES
 from ._cases import DURATION as DURATION
 from ._cases import OUTPUT_STEP as OUTPUT_STEP
+from ._cases import TOLERANCE as TOLERANCE
 from ._cases import CheckCase as CheckCase
 from ._cases import run_case as run_case
 from ._tm_table import TM_COLUMNS as TM_COLUMNS

@@ -31,6 +31,7 @@ _EXTRA_COMMANDS.append(importlib.import_module("._safety", __package__).register
 _EXTRA_COMMANDS.append(importlib.import_module("._sensitivity", __package__).register)
 _EXTRA_COMMANDS.append(importlib.import_module("._calibrate", __package__).register)
 _EXTRA_COMMANDS.append(importlib.import_module("._video", __package__).register)
+_EXTRA_COMMANDS.append(importlib.import_module("._checkcases", __package__).register)
 
 CACHE_ENV = "DEBRISJAX_CACHE_DIR"
 """Environment variable overriding the folder of the persistent compilation cache."""

@@ -13,6 +13,8 @@ from ._calibration_files import write_calibration_json as write_calibration_json
 from ._calibration_files import write_convergence_csv as write_convergence_csv
 from ._calibration_files import write_posterior_parquet as write_posterior_parquet
 from ._calibration_files import write_residuals_csv as write_residuals_csv
+from ._checkcase_files import checkcase_reference as checkcase_reference
+from ._checkcase_files import write_checkcase_csv as write_checkcase_csv
 from ._config import default_config_path as default_config_path
 from ._config import load_scenario as load_scenario
 from ._config import read_toml as read_toml

@@ -28,8 +28,9 @@ class WindNED(eqx.Module):
 
     @classmethod
     def constant(cls, north=0.0, east=0.0, down=0.0) -> "WindNED":
-        """The same wind [m/s] at every altitude."""
-        return cls(0.0, north, east, down)
+        """The same wind [m/s] at every altitude (tabulated at 0 and 1 m: the shape of a
+        two-point profile, so that both share one compiled solve)."""
+        return cls((0.0, 1.0), north, east, down)
 
     def __check_init__(self):
         if not is_concrete(self.altitudes):
