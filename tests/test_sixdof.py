@@ -113,14 +113,19 @@ def test_gradient_of_the_impact_point_matches_central_differences():
     step = 1e-4
     central = (float(downrange(0.3 + step)) - float(downrange(0.3 - step))) / (2 * step)
     assert gradient == pytest.approx(central, rel=1e-5)
-    forward = jax.jacfwd(
-        lambda d: (
-            simulate_sixdof(
-                _cannonball(d), _LAUNCH, rtol=1e-11, atol=1e-11, adjoint=diffrax.ForwardMode()
-            ).impact.downrange
+
+
+@pytest.mark.slow
+def test_forward_mode_jacobian_equals_the_reverse_gradient():
+    def downrange(drag, adjoint):
+        flight = simulate_sixdof(
+            _cannonball(drag), _LAUNCH, rtol=1e-11, atol=1e-11, adjoint=adjoint
         )
-    )(0.3)
-    assert float(forward) == pytest.approx(gradient, rel=1e-7)
+        return flight.impact.downrange
+
+    reverse = jax.grad(lambda d: downrange(d, diffrax.RecursiveCheckpointAdjoint()))(0.3)
+    forward = jax.jacfwd(lambda d: downrange(d, diffrax.ForwardMode()))(0.3)
+    assert float(forward) == pytest.approx(float(reverse), rel=1e-7)
 
 
 def test_vmap_over_bodies_and_releases_equals_one_at_a_time():
