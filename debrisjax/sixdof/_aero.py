@@ -46,8 +46,10 @@ class AbstractBodyAero(eqx.Module):
 
 
 class ConstantAero(AbstractBodyAero):
-    """Constant coefficients: drag CD along -v_air, side force CY and lift CL along the wind
-    axes' y and -z (stability axes; angle of attack atan2(w, u), sideslip asin(v / V)); body
+    """Constant coefficients: wind-axis forces, drag CD along -v_air (the wind x axis), side
+    force CY along the wind y axis and lift CL along the wind -z axis (angle of attack
+    alpha = atan2(w, u), sideslip beta = asin(v / V); at beta = 0 the wind and stability axes
+    coincide); body
     moments Cl, Cm, Cn plus the damping derivatives [1/rad]: C_l += Clp p b/2V + Clr r b/2V,
     C_m += Cmq q c/2V, C_n += Cnp p b/2V + Cnr r b/2V. Force = qbar S C, moments qbar S
     (b C_l, c C_m, b C_n)."""

@@ -6,6 +6,8 @@ import jax.numpy as jnp
 from jaxtyping import Array, Float
 
 Quaternion = Float[Array, "4"]
+GIMBAL_LOCK = 1e-9
+"""cos(pitch) below which `euler_angles` treats the attitude as gimbal-locked."""
 
 
 def multiply(p: Quaternion, q: Quaternion) -> Quaternion:
@@ -47,10 +49,22 @@ def from_euler(yaw, pitch, roll) -> Quaternion:
 
 def euler_angles(matrix: Float[Array, "3 3"]) -> Float[Array, "3"]:
     """(yaw, pitch, roll) [rad] of a body-to-reference rotation matrix: yaw and roll in
-    (-pi, pi], pitch in [-pi/2, pi/2] (from atan2, accurate near +-pi/2 too)."""
-    yaw = jnp.arctan2(matrix[1, 0], matrix[0, 0])
+    (-pi, pi], pitch in [-pi/2, pi/2] (from atan2, accurate near +-pi/2 too). At the gimbal
+    lock (pitch within `GIMBAL_LOCK` rad of +-pi/2), where only yaw -+ roll is defined, roll
+    is 0 and yaw = atan2(-M[0, 1], M[1, 1])."""
+    level = jnp.hypot(matrix[0, 0], matrix[1, 0])  # cos(pitch)
+    locked = level < GIMBAL_LOCK
     pitch = jnp.arctan2(-matrix[2, 0], jnp.hypot(matrix[2, 1], matrix[2, 2]))
-    roll = jnp.arctan2(matrix[2, 1], matrix[2, 2])
+    yaw = jnp.where(
+        locked,
+        jnp.arctan2(-matrix[0, 1], matrix[1, 1]),
+        jnp.arctan2(jnp.where(locked, 0.0, matrix[1, 0]), jnp.where(locked, 1.0, matrix[0, 0])),
+    )
+    roll = jnp.where(
+        locked,
+        0.0,
+        jnp.arctan2(jnp.where(locked, 0.0, matrix[2, 1]), jnp.where(locked, 1.0, matrix[2, 2])),
+    )
     return jnp.stack([yaw, pitch, roll])
 
 
