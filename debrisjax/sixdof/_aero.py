@@ -28,6 +28,19 @@ def _ratio(numerator, denominator, default):
     return jnp.where(nonzero, numerator / jnp.where(nonzero, denominator, 1.0), default)
 
 
+def wind_axis_force(v_air: Vector, CD, CY, CL) -> Vector:
+    """V C_F: the body-axis force coefficients times the airspeed V [m/s] of drag CD along
+    -v_air, side force CY and lift CL along the wind axes' y and -z (stability axes; angle
+    of attack atan2(w, u), sideslip asin(v / V)); 0 at V = 0."""
+    u, v, w = v_air
+    speed = safe_norm(v_air)
+    plane = safe_norm(jnp.stack([u, w]))  # V cos(beta)
+    cos_alpha, sin_alpha = _ratio(u, plane, 1.0), _ratio(w, plane, 0.0)
+    v_y_wind = jnp.stack([-cos_alpha * v, plane, -sin_alpha * v])  # V * wind y axis
+    v_z_wind = jnp.stack([-sin_alpha * speed, 0.0 * speed, cos_alpha * speed])  # V * z axis
+    return -CD * v_air + CY * v_y_wind - CL * v_z_wind
+
+
 class AbstractBodyAero(eqx.Module):
     """Aerodynamic loads of one body in body axes."""
 
@@ -69,14 +82,9 @@ class ConstantAero(AbstractBodyAero):
         return tuple(Checked(f"body.aero.{name}", name) for name in names)
 
     def loads(self, v_air, rates, density, speed_of_sound, body):
-        u, v, w = v_air
         speed = safe_norm(v_air)
-        plane = safe_norm(jnp.stack([u, w]))  # V cos(beta)
-        cos_alpha, sin_alpha = _ratio(u, plane, 1.0), _ratio(w, plane, 0.0)
-        v_y_wind = jnp.stack([-cos_alpha * v, plane, -sin_alpha * v])  # V * wind y axis
-        v_z_wind = jnp.stack([-sin_alpha * speed, 0.0 * speed, cos_alpha * speed])  # V * z axis
         half_rho_s_v = 0.5 * density * body.reference_area * speed
-        force = half_rho_s_v * (-self.CD * v_air + self.CY * v_y_wind - self.CL * v_z_wind)
+        force = half_rho_s_v * wind_axis_force(v_air, self.CD, self.CY, self.CL)
         p, q, r = rates
         b, c = body.span, body.chord
         moment = half_rho_s_v * jnp.stack(
