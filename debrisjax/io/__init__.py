@@ -17,6 +17,8 @@ from ._config import default_config_path as default_config_path
 from ._config import load_scenario as load_scenario
 from ._config import read_toml as read_toml
 from ._config import scenario_from_dict as scenario_from_dict
+from ._daveml import load_daveml as load_daveml
+from ._daveml import load_daveml_body as load_daveml_body
 from ._dispersion import parameter_dimension as parameter_dimension
 from ._dispersion import read_dispersion as read_dispersion
 from ._files import csv_rows as csv_rows
