@@ -229,3 +229,27 @@ def test_missing_input_and_missing_mass_are_refused(tmp_path):
         evaluate_daveml(brick, {"VRW": 1.0, "PB": 0.0, "RB": 0.0})
     with pytest.raises(ConfigError, match="no output bodyMomentOfInertia_Roll"):
         load_daveml_body(BRICK[0], _file(tmp_path, _variable("X", initialValue=1)))
+
+
+def test_file_constants_are_leaves_to_vmap_and_differentiate():
+    body = load_daveml_body(*CANNONBALL)
+    v_air, rates = jnp.array([3.0, -4.0, 12.0]), jnp.zeros(3)
+
+    def force(cd):
+        changed = eqx.tree_at(lambda b: b.aero.function.constants["CD"], body, cd)
+        return changed.aero.loads(v_air, rates, 1.2, 340.0, changed)[0]
+
+    drag_per_cd = -0.5 * 1.2 * body.reference_area * 13.0 * v_air  # -qbar S v_air / V
+    np.testing.assert_allclose(jax.jacfwd(force)(0.1), drag_per_cd, rtol=1e-14)
+    np.testing.assert_allclose(
+        jax.vmap(force)(jnp.array([0.1, 0.3])), [0.1 * drag_per_cd, 0.3 * drag_per_cd], rtol=1e-14
+    )
+
+
+def test_variables_without_a_value_or_flag_are_inputs(tmp_path):
+    body = '<variableDef name="trueAirspeed" varID="V" units="m_s"/>' + _variable(
+        "Y", math_ml="<apply><times/><cn>2</cn><ci>V</ci></apply>"
+    )
+    function = load_daveml(_file(tmp_path, body))
+    assert function.inputs == {"trueAirspeed": "V"}
+    assert float(evaluate_daveml(function, {"trueAirspeed": 3.0})["Y"]) == 6.0

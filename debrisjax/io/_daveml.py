@@ -150,6 +150,15 @@ def _dependency_order(calculations: dict, defined: set, path) -> tuple:
     return tuple(order)
 
 
+def _implicit_inputs(root, fields) -> None:
+    """Marks as inputs the variables with no initialValue, calculation or function (the
+    DAVE-ML rule for files without isInput flags)."""
+    for element in _children(root, "variableDef"):
+        var_id = element.get("varID")
+        if var_id not in fields["constants"] and var_id not in fields["calculations"]:
+            fields["inputs"].setdefault(element.get("name") or var_id, var_id)
+
+
 def _parse(path) -> ET.Element:
     where = f"DAVE-ML file {str(path)!r}"
     try:
@@ -185,6 +194,7 @@ def load_daveml(path) -> DaveMLFunction:
             raise ConfigError(f"{path}: function output {var_id!r} has no variableDef", key=var_id)
         fields["calculations"][var_id] = table
         fields["constants"].pop(var_id, None)
+    _implicit_inputs(root, fields)
     header = _child(root, "fileHeader")
     order = _dependency_order(fields["calculations"], set(fields["units"]), path)
     return DaveMLFunction(
