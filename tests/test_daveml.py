@@ -81,7 +81,9 @@ def test_loads_vanish_at_rest_with_finite_derivatives():
     rates = jnp.array([1.0, 2.0, 3.0])
     force, moment = body.aero.loads(jnp.zeros(3), rates, 1.2, 340.0, body)
     assert np.all(np.asarray(force) == 0.0) and np.all(np.asarray(moment) == 0.0)
-    jacobian = jax.jacfwd(lambda v: body.aero.loads(v, rates, 1.2, 340.0, body))(jnp.zeros(3))
+    jacobian = jax.jit(jax.jacfwd(lambda v: body.aero.loads(v, rates, 1.2, 340.0, body)))(
+        jnp.zeros(3)
+    )
     assert all(np.all(np.isfinite(np.asarray(part))) for part in jacobian)
 
 
@@ -240,9 +242,11 @@ def test_file_constants_are_leaves_to_vmap_and_differentiate():
         return changed.aero.loads(v_air, rates, 1.2, 340.0, changed)[0]
 
     drag_per_cd = -0.5 * 1.2 * body.reference_area * 13.0 * v_air  # -qbar S v_air / V
-    np.testing.assert_allclose(jax.jacfwd(force)(0.1), drag_per_cd, rtol=1e-14)
+    np.testing.assert_allclose(jax.jit(jax.jacfwd(force))(0.1), drag_per_cd, rtol=1e-14)
     np.testing.assert_allclose(
-        jax.vmap(force)(jnp.array([0.1, 0.3])), [0.1 * drag_per_cd, 0.3 * drag_per_cd], rtol=1e-14
+        jax.jit(jax.vmap(force))(jnp.array([0.1, 0.3])),
+        [0.1 * drag_per_cd, 0.3 * drag_per_cd],
+        rtol=1e-14,
     )
 
 
