@@ -203,6 +203,16 @@ def test_gridded_table_extrapolates_where_asked(tmp_path):
     assert float(values["CN"]) == pytest.approx(4.0, rel=1e-15)  # 3 + (30 - 20) / 10 * (3 - 2)
 
 
+_TABLE = (
+    _variable("A").replace("<isOutput/>", "<isInput/>") + _variable("Y")
+    + '<breakpointDef bpID="B"><bpVals>0 1 2</bpVals></breakpointDef>'
+    + '<griddedTableDef gtID="T"><breakpointRefs><bpRef bpID="B"/></breakpointRefs>'
+    + "<dataTable>{}</dataTable></griddedTableDef>"
+    + '<function name="F"><independentVarRef varID="A"/><dependentVarRef varID="Y"/>'
+    + '<functionDefn><griddedTableRef gtID="T"/></functionDefn></function>'
+)  # fmt: skip
+
+
 @pytest.mark.parametrize(
     ("body", "message"),
     [
@@ -216,6 +226,8 @@ def test_gridded_table_extrapolates_where_asked(tmp_path):
             "circular calculation X -> Y -> X",
         ),
         (_variable("X", initialValue="one"), "variable 'X': 'one' is not a number"),
+        (_TABLE.format("0 1 2 3"), "a table of 4 values for breakpoints 3"),
+        (_TABLE.format("0 1 2").replace('gtID="T"/>', 'gtID="U"/>'), "undefined gtID 'U'"),
     ],
 )
 def test_broken_files_name_the_file_the_variable_and_the_problem(tmp_path, body, message):
@@ -257,3 +269,31 @@ def test_variables_without_a_value_or_flag_are_inputs(tmp_path):
     function = load_daveml(_file(tmp_path, body))
     assert function.inputs == {"trueAirspeed": "V"}
     assert float(evaluate_daveml(function, {"trueAirspeed": 3.0})["Y"]) == 6.0
+
+
+def test_angle_and_mach_inputs_are_converted_to_the_file_units(tmp_path):
+    times = "<apply><times/><cn>{}</cn><ci>{}</ci></apply>".format
+    body = "".join(
+        [
+            '<variableDef name="angleOfAttack" varID="ALPHA" units="deg"><isInput/></variableDef>',
+            '<variableDef name="mach" varID="M" units="nd"><isInput/></variableDef>',
+            _variable("S", "ft2", initialValue=2.0).replace('name="S"', 'name="referenceWingArea"'),
+            _variable("CL", math_ml=times(0.1, "ALPHA")).replace(
+                'name="CL"', 'name="totalCoefficientOfLift"'
+            ),
+            _variable("CD", math_ml=times(0.2, "M")).replace(
+                'name="CD"', 'name="totalCoefficientOfDrag"'
+            ),
+        ]
+    )
+    function = load_daveml(_file(tmp_path, body))
+    body = eqx.tree_at(lambda b: b.aero.function, load_daveml_body(*CANNONBALL), function)
+    v_air, sound = jnp.array([50.0, 10.0, 20.0]), 300.0
+    alpha, mach = math.degrees(math.atan2(20.0, 50.0)), float(jnp.linalg.norm(v_air)) / sound
+    oracle = ConstantAero(CL=0.1 * alpha, CD=0.2 * mach)
+    oracle_body = eqx.tree_at(lambda b: (b.aero, b.reference_area), body, (oracle, 2.0 * FT**2))
+    np.testing.assert_allclose(
+        body.aero.loads(v_air, jnp.zeros(3), 1.0, sound, body)[0],
+        oracle.loads(v_air, jnp.zeros(3), 1.0, sound, oracle_body)[0],
+        rtol=1e-14,
+    )
