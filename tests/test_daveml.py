@@ -227,6 +227,8 @@ _TABLE = (
         ),
         (_variable("X", initialValue="one"), "variable 'X': 'one' is not a number"),
         (_TABLE.format("0 1 2 3"), "a table of 4 values for breakpoints 3"),
+        (_TABLE.format("0 1 2").replace("/><dep", ' extrapolate="up"/><dep'), "extrapolate='up'"),
+        (_variable("X", initialValue=1) * 2, "variable 'X': defined twice"),
         (_TABLE.format("0 1 2").replace('gtID="T"/>', 'gtID="U"/>'), "undefined gtID 'U'"),
     ],
 )

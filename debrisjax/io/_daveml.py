@@ -14,6 +14,9 @@ from ._daveml_units import unit_to_si
 from ._files import read_text
 from ._mathml import expression, local, references
 
+EXTRAPOLATIONS = ("neither", "min", "max", "both")
+"""The values of an independentVarRef's extrapolate attribute."""
+
 
 def _children(element, tag: str) -> list:
     return [child for child in element if local(child.tag) == tag]
@@ -37,12 +40,14 @@ def _floats(text, where: str) -> tuple[float, ...]:
     return tuple(_float(item, where) for item in (text or "").replace(",", " ").split())
 
 
-def _variable(element, path, function):
-    """Adds one variableDef to the fields `function` (a dict of the future function's)."""
+def _variable(element, path, fields: dict) -> None:
+    """Adds one variableDef to `fields` (the future `DaveMLFunction`'s dicts by name)."""
     var_id = element.get("varID")
     where = f"{path}: variable {var_id!r}"
     if not var_id:
         raise ConfigError(f"{path}: a variableDef without varID (name {element.get('name')!r})")
+    if var_id in fields["units"]:
+        raise ConfigError(f"{where}: defined twice", key=var_id)
     unit = element.get("units", "")
     scale = unit_to_si(unit)
     if scale is None:
@@ -52,20 +57,20 @@ def _variable(element, path, function):
             key=var_id,
         )
     name = element.get("name") or var_id
-    function["units"][var_id], function["to_si"][var_id] = unit, scale
+    fields["units"][var_id], fields["to_si"][var_id] = unit, scale
     limits = (_float(element.get("minValue"), where), _float(element.get("maxValue"), where))
     if limits != (None, None):
-        function["limits"][var_id] = limits
+        fields["limits"][var_id] = limits
     calculation = _child(element, "calculation")
     math_element = None if calculation is None else _child(calculation, "math")
     if math_element is not None and len(math_element):
-        function["calculations"][var_id] = expression(math_element[0], where)
+        fields["calculations"][var_id] = expression(math_element[0], where)
     elif element.get("initialValue") is not None:
-        function["constants"][var_id] = _float(element.get("initialValue"), where)
+        fields["constants"][var_id] = _float(element.get("initialValue"), where)
     if _child(element, "isInput") is not None:
-        function["inputs"][name] = var_id
+        fields["inputs"][name] = var_id
     if _child(element, "isOutput") is not None:
-        function["outputs"][name] = var_id
+        fields["outputs"][name] = var_id
 
 
 def _table(element, breakpoints: dict, tables: dict, where: str) -> tuple[tuple, tuple]:
@@ -109,6 +114,10 @@ def _function(element, breakpoints, tables, path) -> tuple[str, tuple]:
             f"{where}: {len(refs)} independentVarRef for {len(points)} breakpoint sets"
         )
     for ref, bp in zip(refs, points, strict=True):
+        if ref.get("extrapolate", "neither") not in EXTRAPOLATIONS:
+            raise ConfigError(
+                f"{where}: extrapolate={ref.get('extrapolate')!r} (one of {EXTRAPOLATIONS})"
+            )
         if ref.get("interpolate", "linear") != "linear":
             raise ConfigError(f"{where}: interpolate={ref.get('interpolate')!r} (only 'linear')")
         if list(bp) != sorted(set(bp)):
