@@ -5,6 +5,10 @@ from ._aero import AbstractBodyAero as AbstractBodyAero
 from ._aero import AxisymmetricAero as AxisymmetricAero
 from ._aero import ConstantAero as ConstantAero
 from ._body import RigidBody as RigidBody
+from ._daveml import DaveMLFunction as DaveMLFunction
+from ._daveml import GriddedTable as GriddedTable
+from ._daveml import evaluate_daveml as evaluate_daveml
+from ._daveml_aero import DaveMLAero as DaveMLAero
 from ._earth import AbstractEarth as AbstractEarth
 from ._earth import FlatEarth as FlatEarth
 from ._earth import WGS84Earth as WGS84Earth

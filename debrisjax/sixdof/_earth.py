@@ -42,9 +42,9 @@ class AbstractEarth(eqx.Module):
     def inertial_position(self, t, latitude, longitude, altitude) -> Vector:
         """The inertial position [m] of a geodetic point at time t [s]."""
 
+    @abc.abstractmethod
     def checked_fields(self) -> tuple[Checked, ...]:
-        """The model's inputs with a valid range (none by default)."""
-        return ()
+        """The model's inputs with a valid range (`debrisjax._ranges`)."""
 
 
 class WGS84Earth(AbstractEarth):
@@ -71,6 +71,10 @@ class WGS84Earth(AbstractEarth):
         zz = r[2] * r[2] / r2
         factor = jnp.array([1.0, 1.0, 1.0]) + scale * (jnp.array([1.0, 1.0, 3.0]) - 5.0 * zz)
         return -self.gm * r / (r2 * jnp.sqrt(r2)) * factor
+
+    def checked_fields(self) -> tuple[Checked, ...]:
+        """None: the constants are the TM's."""
+        return ()
 
     def earth_rate(self) -> Vector:
         return jnp.array([0.0, 0.0, self.rotation_rate])
