@@ -4,7 +4,6 @@ and a refusal naming the key, the value and the valid range for each kind of bad
 import copy
 import json
 import math
-import re
 import tomllib
 
 import numpy as np
@@ -14,7 +13,7 @@ import debrisjax as dj
 from debrisjax.cli import main
 from debrisjax.io import ConfigError, load_scenario, scenario_from_dict
 from debrisjax.scenario import SixDofScenario
-from debrisjax.sixdof import AxisymmetricAero, ConstantAero, FlatEarth, WGS84Earth
+from debrisjax.sixdof import AxisymmetricAero, ConstantAero, DaveMLAero, FlatEarth, WGS84Earth
 
 EXAMPLE = dj.io.default_config_path().with_name("sixdof.toml")
 BASE = """
@@ -305,31 +304,31 @@ def test_refusals_name_the_key_value_and_range(changes, key, fragments):
         assert fragment in message, message
 
 
-def test_daveml_hook_without_a_reader(tmp_path):
-    if hasattr(dj.io, "load_daveml"):
-        pytest.skip("this version has the DAVE-ML reader")
-    (tmp_path / "aero.dml").write_text("<DAVEfunc/>")
-    body = {**DATA["body"], "aero": {"model": "daveml", "file": "aero.dml"}}
-    with pytest.raises(ConfigError, match=re.escape("debrisjax.io.load_daveml")):
-        scenario_from_dict({**_config(), "body": body}, tmp_path)
+def test_daveml_aero_from_a_file():
+    """`model = "daveml"` reads the file with `debrisjax.io.load_daveml` (the check cases'
+    brick, relative to the config's folder); a missing file is refused by key."""
+    data = dj.checkcases.__path__[0] + "/data"
+    body = {**DATA["body"], "aero": {"model": "daveml", "file": "brick_aero.dml"}}
+    s = scenario_from_dict({**_config(), "body": body}, data)
+    assert isinstance(s.body.aero, DaveMLAero)
+    assert s.resolved["body"]["aero"]["file"].endswith("brick_aero.dml")
+    with pytest.raises(ConfigError, match="body.aero.file = 'none.dml': file not found"):
+        scenario_from_dict(
+            {**_config(), "body": {**body, "aero": {"model": "daveml", "file": "none.dml"}}}, data
+        )
 
 
 @pytest.mark.parametrize(
-    "command",
+    "command, options",
     [
-        ["analytic"],
-        ["footprint", "--samples", "2"],
-        ["sweep", "--param", "body.mass", "--values", "1,2"],
+        ("analytic", []),
+        ("footprint", ["--samples", "2", "--out", "OUT"]),
+        ("sweep", ["--param", "body.mass", "--values", "1,2", "--out", "OUT"]),
+        ("sensitivity", ["--out", "OUT"]),
+        ("render", ["--out", "OUT/fall.mp4"]),
     ],
 )
-def test_planar_commands_refuse_sixdof_configs(command, tmp_path, capsys):
-    code = main(
-        [
-            command[0],
-            str(EXAMPLE),
-            *command[1:],
-            *(["--out", str(tmp_path)] if command[0] != "analytic" else []),
-        ]
-    )
-    assert code == 2
-    assert "runs the planar models only" in capsys.readouterr().err
+def test_planar_commands_refuse_sixdof_configs(command, options, tmp_path, capsys):
+    options = [option.replace("OUT", str(tmp_path)) for option in options]
+    assert main([command, str(EXAMPLE), *options]) == 2
+    assert f"`debrisjax {command}` runs the planar models only" in capsys.readouterr().err

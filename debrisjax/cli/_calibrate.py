@@ -159,7 +159,7 @@ def _run(args) -> int:
     from ._sensitivity import _names, _scenario
 
     _check_counts(args)
-    scenario = _scenario(args.config)
+    scenario = _scenario(args.config, "calibrate")
     track = load_track(args.track)
     keys = _names(args.fit, "--fit")
     _check_keys(scenario, keys, track)

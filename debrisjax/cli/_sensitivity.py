@@ -68,10 +68,10 @@ def _names(text: str | None, option: str) -> list[str] | None:
     return names
 
 
-def _scenario(config):
+def _scenario(config, command: str = "sensitivity"):
     from debrisjax.io import ConfigError, load_scenarios, planar_only
 
-    scenarios = [planar_only(s, "sensitivity / calibrate") for s in load_scenarios(config)]
+    scenarios = [planar_only(s, command) for s in load_scenarios(config)]
     if scenarios[0].batch_index is not None:
         raise ConfigError(
             f"{config}: sensitivity needs a single [body] config, not {len(scenarios)} [[body]] "

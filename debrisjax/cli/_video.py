@@ -186,7 +186,7 @@ def _render(args) -> int:
     config = args.config or pathlib.Path(
         str(resources.files("debrisjax") / "examples" / "drop_test.toml")
     )
-    scenario = planar_only(load_scenario(config), "video")
+    scenario = planar_only(load_scenario(config), "render")
     writable_folder(args.out.parent, "--out")
     fall = video.filmed_fall(scenario, args.fps, args.duration)
     camera = video.framing_camera(fall.x, fall.z, 0.5 * fall.length, args.fps, size)
