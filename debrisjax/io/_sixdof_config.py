@@ -43,9 +43,56 @@ EARTH_MODELS = ("wgs84", "flat")
 _PLANAR_ONLY = {"dispersion": "[dispersion]", "calibration": "[calibration]"}
 
 
+_SETTINGS = ("solver", "rtol", "atol", "max_time", "output_step", "max_steps")
+"""The [simulation] keys that are fields of `SixDofScenario`."""
+
+
 def sixdof_scenario(reader: Reader, data: dict, sim: dict, default_name: str) -> SixDofScenario:
     """The `SixDofScenario` of a parsed 6-DOF config whose [simulation] table `sim` is read
     (`read_simulation`)."""
+    _check_top_level(reader, data)
+    earth_table = reader.table(data.get("earth", {}), "earth", ("model",))
+    earth_model = reader.choice(earth_table, "earth", "model", EARTH_MODELS, "wgs84")
+    site = read_sixdof_site(reader, data.get("site", {}), earth_model)
+    site["altitude"] = _ground_altitude(data["simulation"], sim, site["altitude"])
+    for key in site:
+        reader.units[f"site.{key}"] = "m" if key == "altitude" else "rad"
+    sim = _simulation(data["simulation"], sim, earth_model, site["altitude"])
+    atmosphere, atmosphere_resolved = read_atmosphere(reader, data.get("atmosphere", {}))
+    wind, wind_resolved = read_wind_ned(reader, data.get("wind", {}), site["heading"])
+    body, body_resolved = read_rigid_body(reader, data["body"])
+    initial, initial_resolved = read_sixdof_initial(reader, data["initial"], site, wind)
+    check_altitudes(atmosphere, initial_resolved["altitude"], site["altitude"])
+    with core_errors("simulation"):
+        earth = _earth(earth_model, sim, site)
+        environment = SixDofEnvironment(earth, atmosphere, wind, site["altitude"])
+    named = "name" in data["body"] or "preset" in data["body"]
+    name = reader.string(data, "", "name", body_resolved["name"] if named else default_name)
+    resolved = {
+        "name": name,
+        "site": site,
+        "earth": {"model": earth_model},
+        "body": body_resolved,
+        "initial": initial_resolved,
+        "atmosphere": atmosphere_resolved,
+        "wind": wind_resolved,
+        "simulation": sim,
+    }
+    return SixDofScenario(
+        name=name,
+        body=body,
+        initial=initial,
+        environment=environment,
+        **{key: sim[key] for key in _SETTINGS},
+        resolved=resolved,
+        units=dict(reader.units),
+        site=site,
+    )
+
+
+def _check_top_level(reader: Reader, data: dict) -> None:
+    """The top-level tables of a 6-DOF config: known, body and initial given, no planar-only
+    table, one [body]."""
     for key, table in _PLANAR_ONLY.items():
         if key in data:
             raise ConfigError(
@@ -60,56 +107,6 @@ def sixdof_scenario(reader: Reader, data: dict, sim: dict, default_name: str) ->
             "[body] table",
             key="body",
         )
-    earth_table = reader.table(data.get("earth", {}), "earth", ("model",))
-    earth_model = reader.choice(earth_table, "earth", "model", EARTH_MODELS, "wgs84")
-    site = read_sixdof_site(reader, data.get("site", {}), earth_model)
-    site["altitude"] = _ground_altitude(data["simulation"], sim, site["altitude"])
-    atmosphere, atmosphere_resolved = read_atmosphere(reader, data.get("atmosphere", {}))
-    wind, wind_resolved = read_wind_ned(reader, data.get("wind", {}), site["heading"])
-    body, body_resolved = read_rigid_body(reader, data["body"])
-    initial, initial_resolved = read_sixdof_initial(reader, data["initial"], site, wind)
-    check_altitudes(atmosphere, initial_resolved["altitude"], site["altitude"])
-    earth = _earth(earth_model, data["simulation"], sim, site)
-    with core_errors("simulation"):
-        environment = SixDofEnvironment(earth, atmosphere, wind, site["altitude"])
-    named = "name" in data["body"] or "preset" in data["body"]
-    name = reader.string(data, "", "name", body_resolved["name"] if named else default_name)
-    sim = {
-        **{key: value for key, value in sim.items() if key != "gravity" or earth_model == "flat"},
-        "ground_altitude": site["altitude"],
-    }
-    resolved = {
-        "name": name,
-        "site": site,
-        "earth": {"model": earth_model},
-        "body": body_resolved,
-        "initial": initial_resolved,
-        "atmosphere": atmosphere_resolved,
-        "wind": wind_resolved,
-        "simulation": sim,
-    }
-    for key, unit in (
-        ("latitude", "rad"),
-        ("longitude", "rad"),
-        ("altitude", "m"),
-        ("heading", "rad"),
-    ):
-        reader.units[f"site.{key}"] = unit
-    return SixDofScenario(
-        name=name,
-        body=body,
-        initial=initial,
-        environment=environment,
-        solver=sim["solver"],
-        rtol=sim["rtol"],
-        atol=sim["atol"],
-        max_time=sim["max_time"],
-        output_step=sim["output_step"],
-        max_steps=sim["max_steps"],
-        resolved=resolved,
-        units=dict(reader.units),
-        site=site,
-    )
 
 
 def _ground_altitude(table: dict, sim: dict, site_altitude) -> float:
@@ -127,21 +124,28 @@ def _ground_altitude(table: dict, sim: dict, site_altitude) -> float:
     return site_altitude
 
 
-def _earth(model: str, table: dict, sim: dict, site: dict):
-    """The Earth of [earth] `model`; simulation.gravity only for the flat Earth."""
+def _simulation(table: dict, sim: dict, earth_model: str, ground: float) -> dict:
+    """The resolved [simulation] of a 6-DOF config: a named solver, gravity only over the flat
+    Earth, the ground at the site's altitude."""
     if sim["solver"] == "auto":
         raise ConfigError(
             "simulation.solver = 'auto': the automatic choice is for the planar models; "
             "name a solver for sixdof (e.g. 'tsit5')",
             key="simulation.solver",
         )
+    if earth_model == "wgs84" and "gravity" in table:
+        raise ConfigError(
+            f"simulation.gravity = {table['gravity']!r}: only for [earth] model = 'flat' "
+            "(the WGS-84 Earth has its own J2 gravity)",
+            key="simulation.gravity",
+        )
+    kept = {key: value for key, value in sim.items() if key != "gravity" or earth_model == "flat"}
+    return {**kept, "ground_altitude": ground}
+
+
+def _earth(model: str, sim: dict, site: dict):
+    """The Earth of [earth] `model`: WGS-84, or flat with the [simulation] gravity model."""
     if model == "wgs84":
-        if "gravity" in table:
-            raise ConfigError(
-                f"simulation.gravity = {table['gravity']!r}: only for [earth] model = 'flat' "
-                "(the WGS-84 Earth has its own J2 gravity)",
-                key="simulation.gravity",
-            )
         return WGS84Earth()
     gravity = GRAVITY_MODELS[sim["gravity"]]()
     return FlatEarth(gravity=gravity, latitude=site["latitude"], longitude=site["longitude"])
