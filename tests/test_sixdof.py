@@ -168,3 +168,13 @@ def test_a_fall_longer_than_max_time_ends_with_that_status():
     flight = simulate_sixdof(_cannonball(0.3), _LAUNCH, max_time=2.0)
     assert int(flight.impact.status) == dj.Status.MAX_TIME
     assert float(flight.impact.time) == pytest.approx(2.0)
+
+
+def test_leaving_the_atmosphere_model_ends_the_fall_with_that_status():
+    """A cannonball fired straight up at 600 m/s (it would climb 2.3 km) through a
+    constant-density layer 2 km deep."""
+    air = dj.ConstantDensity(1.2, z_max=2000.0)
+    initial = SixDofInitial(0.5, 0.1, 10.0, (0.0, 0.0, -600.0))
+    flight = simulate_sixdof(_cannonball(0.3), initial, SixDofEnvironment(atmosphere=air))
+    assert int(flight.impact.status) == dj.Status.OUT_OF_ATMOSPHERE
+    assert float(flight.impact.altitude) == pytest.approx(2000.0, abs=1e-6)

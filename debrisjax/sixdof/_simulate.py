@@ -147,13 +147,11 @@ def _simulate(
     subs = [diffrax.SubSaveAt(t1=True)]
     if times is not None:
         subs.append(diffrax.SubSaveAt(ts=jnp.clip(times, 0.0, t_end)))
-    event = None
-    if ground:
-        event = diffrax.Event(
-            lambda t, y, args, **kwargs: env.earth.geodetic(t, y.position)[2] - env.ground_altitude,
-            ROOT_FINDER,
-            direction=False,
-        )
+    event = diffrax.Event(
+        lambda t, y, args, **kwargs: _event_function(t, y, env, ground),
+        ROOT_FINDER,
+        direction=False,
+    )
     solution = diffrax.diffeqsolve(
         diffrax.ODETerm(lambda t, y, args: vector_field(t, y, body, inverse_inertia, env)),
         solver,
@@ -170,9 +168,11 @@ def _simulate(
     )
     t_final = solution.ts[0][-1]
     y_final = jax.tree_util.tree_map(lambda leaf: leaf[-1], solution.ys[0])
+    altitude = env.earth.geodetic(t_final, y_final.position)[2]
+    above_middle = altitude > 0.5 * (env.ground_altitude + env.atmosphere.z_max)
     status = jnp.where(
         solution.result == diffrax.RESULTS.event_occurred,
-        Status.IMPACT,
+        jnp.where(above_middle, Status.OUT_OF_ATMOSPHERE, Status.IMPACT),
         _solver_status(solution.result),
     )
     status = jnp.where(physical, status, Status.NON_PHYSICAL)
@@ -183,6 +183,15 @@ def _simulate(
     if times is not None:
         trajectory = _trajectory(times, solution.ys[1], t_final, y_final, body, initial, env)
     return _blank_if_invalid(SixDofFlight(impact, trajectory), invalid)
+
+
+def _event_function(t, y: SixDofState, env: SixDofEnvironment, ground: bool):
+    """Decreasing through 0 where the fall ends: at the ground (h - h_ground, when `ground`)
+    or at the top of the atmosphere model (z_max - h: beyond it its values would be clamped,
+    the status is "out_of_atmosphere")."""
+    altitude = env.earth.geodetic(t, y.position)[2]
+    top = env.atmosphere.z_max - altitude
+    return jnp.minimum(altitude - env.ground_altitude, top) if ground else top
 
 
 def ground_offsets(initial: SixDofInitial, env: SixDofEnvironment, latitude, longitude):
