@@ -111,7 +111,9 @@ def _set(inputs, path, value):
 
 
 def test_every_key_in_the_table_is_walked():
-    walked = {f.key for case in CASES for f in _fields(_traced(case))}
+    from test_sixdof_ranges import sixdof_keys
+
+    walked = {f.key for case in CASES for f in _fields(_traced(case))} | sixdof_keys()
     untraced = {"simulation.output_step", *CONFIG_ONLY_KEYS}  # output times, config-only keys
     assert walked == set(RANGES) - untraced
 

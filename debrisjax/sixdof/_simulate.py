@@ -79,10 +79,11 @@ def _as_arrays(tree):
 
 
 def _release_range(env: SixDofEnvironment) -> Range:
-    """Release altitudes [m]: at or above the ground, at most the atmosphere's top."""
-    return Range(
-        env.ground_altitude, env.atmosphere.z_max, True, True, "m", env.ground_altitude + 1e3
-    )
+    """Release altitudes [m]: at or above the ground, at most the atmosphere's top (the
+    ground altitude may be traced)."""
+    z_max = env.atmosphere.z_max
+    safe = jnp.minimum(env.ground_altitude + 1e3, 0.5 * (env.ground_altitude + z_max))
+    return Range(env.ground_altitude, z_max, True, True, "m", safe)
 
 
 def _output_times(saveat, max_time):
@@ -125,6 +126,9 @@ def _validated(inputs: _Inputs):
     )
     code = first_invalid(inputs, fields)
     inputs = sanitized(inputs, fields)
+    release = (Checked("initial.altitude", "initial.altitude", _release_range(inputs.env)),)
+    code = jnp.where(code < 0, first_invalid(inputs, release), code)
+    inputs = sanitized(inputs, release)
     physical = jax.lax.stop_gradient(inputs.body.is_physical())
     code = jnp.where((code < 0) & ~physical, INPUT_KEYS.index("body.inertia"), code)
     body = eqx.tree_at(
