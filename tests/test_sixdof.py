@@ -74,6 +74,9 @@ def test_planar_case_over_a_flat_earth_reproduces_the_planar_model():
     np.testing.assert_allclose(
         columns["pitch_rate"], planar.trajectory.q[:-1], rtol=1e-8, atol=1e-8
     )
+    rows = sixdof.trajectory.rows()  # the samples, then the impact
+    assert rows["t"].size == 10 and rows["t"][-1] == float(s.time)
+    assert abs(rows["altitude"][-1]) < 1e-6 and rows["downrange"][-1] == float(s.downrange)
     # no cross-plane motion at all
     assert np.max(np.abs(columns["velocity_east"])) < 1e-10
     assert np.max(np.abs(columns["roll_rate"])) + np.max(np.abs(columns["yaw_rate"])) < 1e-10

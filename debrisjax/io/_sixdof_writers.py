@@ -22,10 +22,9 @@ def trajectory_columns() -> dict[str, str]:
 
 
 def sixdof_columns(trajectory: "SixDofTrajectory") -> dict[str, np.ndarray]:
-    """The valid rows (up to impact) of one unbatched trajectory: `t` and every observable."""
-    keep = np.asarray(trajectory.valid)
-    arrays = {"t": trajectory.t, **trajectory.columns}
-    return {name: np.asarray(values)[keep] for name, values in arrays.items()}
+    """The rows of one unbatched trajectory up to and with the impact: `t` and every
+    observable (`SixDofTrajectory.rows`)."""
+    return trajectory.rows()
 
 
 def sixdof_summary_dict(flight: "SixDofFlight", scenario) -> dict:

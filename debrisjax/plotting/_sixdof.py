@@ -24,7 +24,7 @@ def _track_figure(c: dict) -> Figure:
     lat, lon = np.degrees(c["latitude"]), np.degrees(c["longitude"])
     track.plot(lon, lat, color="C0", label="ground track")
     track.plot(lon[:1], lat[:1], "o", color="C2", label="release")
-    label = f"last sample ({lat[-1]:.5f}°, {lon[-1]:.5f}°, t = {t[-1]:.2f} s)"
+    label = f"end ({lat[-1]:.5f}°, {lon[-1]:.5f}°, t = {t[-1]:.2f} s)"
     track.plot(lon[-1:], lat[-1:], "X", color="C3", markersize=9, label=label)
     track.set_aspect(1.0 / max(np.cos(np.radians(lat[0])), 1e-3), adjustable="datalim")
     track.set_xlabel("longitude [deg]")
@@ -80,6 +80,4 @@ def write_sixdof_figures(columns: dict, out_dir) -> list[pathlib.Path]:
 
 def plot_sixdof_flight(trajectory, out_dir) -> list[pathlib.Path]:
     """`write_sixdof_figures` of one unbatched `debrisjax.sixdof.SixDofTrajectory`."""
-    keep = np.asarray(trajectory.valid)
-    arrays = {"t": trajectory.t, **trajectory.columns}
-    return write_sixdof_figures({k: np.asarray(v)[keep] for k, v in arrays.items()}, out_dir)
+    return write_sixdof_figures(trajectory.rows(), out_dir)

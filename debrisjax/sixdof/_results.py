@@ -1,6 +1,7 @@
 """What a 6-DOF fall returns: the impact (or end) point and the sampled trajectory."""
 
 import equinox as eqx
+import numpy as np
 from jaxtyping import Array, Bool, Float, Int
 
 OBSERVABLES: dict[str, tuple[str, str]] = {
@@ -74,12 +75,27 @@ class SixDofImpact(eqx.Module):
 class SixDofTrajectory(eqx.Module):
     """Samples at the requested times `t` [s] (n,): `valid` (n,) is False for times after the
     end of the fall (their values repeat the end point); `columns` maps every name of
-    `OBSERVABLES` to its (n,) values in SI units; `state` is the sampled `SixDofState`."""
+    `OBSERVABLES` to its (n,) values in SI units; `state` is the sampled `SixDofState`;
+    `end_t` [s] and `end` (the observables, scalars) are the end of the fall (the impact)."""
 
     t: Float[Array, " n"]
     valid: Bool[Array, " n"]
     columns: dict
     state: eqx.Module
+    end_t: Float[Array, ""]
+    end: dict
+
+    def rows(self) -> dict[str, np.ndarray]:
+        """NumPy columns of one (unbatched) trajectory: `t` and every observable at the valid
+        samples, then at the end of the fall when it comes after the last of them (as the
+        planar trajectory ends with the impact)."""
+        keep = np.asarray(self.valid)
+        rows = {"t": np.asarray(self.t)[keep]}
+        rows |= {name: np.asarray(values)[keep] for name, values in self.columns.items()}
+        if rows["t"].size and float(self.end_t) <= rows["t"][-1]:
+            return rows
+        ends = {"t": self.end_t, **self.end}
+        return {name: np.append(values, np.asarray(ends[name])) for name, values in rows.items()}
 
 
 class SixDofFlight(eqx.Module):

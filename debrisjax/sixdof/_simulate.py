@@ -212,8 +212,8 @@ def ground_offsets(initial: SixDofInitial, env: SixDofEnvironment, latitude, lon
 
 
 def _impact(t, y: SixDofState, body, initial, env, status, invalid, num_steps) -> SixDofImpact:
-    obs = observables(t, y, body, env)
-    downrange, crossrange = ground_offsets(initial, env, obs["latitude"], obs["longitude"])
+    obs = _located_observables(t, y, body, initial, env)
+    downrange, crossrange = obs["downrange"], obs["crossrange"]
     velocity_ned = jnp.stack([obs["velocity_north"], obs["velocity_east"], obs["velocity_down"]])
     speed = jnp.sqrt(jnp.dot(velocity_ned, velocity_ned))
     finite = jnp.all(
@@ -252,11 +252,18 @@ def _trajectory(times, samples, t_final, y_final, body, initial, env) -> SixDofT
         y_final,
     )
     t = jnp.where(valid, times, t_final)
-    columns = jax.vmap(lambda ti, yi: observables(ti, yi, body, env))(t, samples)
-    columns["downrange"], columns["crossrange"] = jax.vmap(
-        lambda lat, lon: ground_offsets(initial, env, lat, lon)
-    )(columns["latitude"], columns["longitude"])
-    return SixDofTrajectory(t=times, valid=valid, columns=columns, state=samples)
+    columns = jax.vmap(lambda ti, yi: _located_observables(ti, yi, body, initial, env))(t, samples)
+    end = _located_observables(t_final, y_final, body, initial, env)
+    return SixDofTrajectory(times, valid, columns, samples, t_final, end)
+
+
+def _located_observables(t, y, body, initial, env) -> dict:
+    """`observables` with the downrange and cross-range of the ground point below."""
+    columns = observables(t, y, body, env)
+    columns["downrange"], columns["crossrange"] = ground_offsets(
+        initial, env, columns["latitude"], columns["longitude"]
+    )
+    return columns
 
 
 def _blank_if_invalid(flight: SixDofFlight, invalid) -> SixDofFlight:
