@@ -19,6 +19,7 @@ from debrisjax.sixdof import (
     SixDofEnvironment,
     SixDofInitial,
     WindNED,
+    release_range,
     simulate_sixdof,
 )
 
@@ -58,7 +59,7 @@ def _traced(aero):
 
 
 def _fields(inputs):
-    release = dj.sixdof._simulate._release_range(inputs.env)
+    release = release_range(inputs.env)
     return (
         under("body", inputs.body.checked_fields())
         + under("initial", inputs.initial.checked_fields())

@@ -251,17 +251,24 @@ def read_profile_csv(path: pathlib.Path, raw: str) -> tuple[np.ndarray, np.ndarr
     return columns[0], columns[1]
 
 
-def check_altitudes(atmosphere, altitude: float, ground: float) -> None:
-    """The ground must lie inside the atmosphere model, the release above the ground and
-    inside the model (the ranges of `Environment`, which the solver also applies)."""
+def check_altitudes(atmosphere, altitude: float, ground: float, sixdof_env=None) -> None:
+    """The ground must lie inside the atmosphere model, the release above the ground (at or
+    above it for a 6-DOF environment `sixdof_env`) and inside the model: the ranges the
+    solver also applies (`Environment.release_range`, `sixdof.release_range`)."""
     with core_errors("simulation.ground_altitude"):
         env = Environment(atmosphere, ground_altitude=ground)
         check("simulation.ground_altitude", ground, env.ground_range())
+    if sixdof_env is None:
+        release, where = env.release_range(), "above"
+    else:
+        from ..sixdof import release_range  # a planar config does not import the 6-DOF core
+
+        release, where = release_range(sixdof_env), "at or above"
     try:
-        check("initial.altitude", altitude, env.release_range())
+        check("initial.altitude", altitude, release)
     except ValueError as exc:
         raise ConfigError(
-            f"{exc} (above simulation.ground_altitude = {ground!r} m, at most the atmosphere "
+            f"{exc} ({where} simulation.ground_altitude = {ground!r} m, at most the atmosphere "
             f"model's top)",
             key="initial.altitude",
         ) from None

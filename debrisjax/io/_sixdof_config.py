@@ -62,10 +62,10 @@ def sixdof_scenario(reader: Reader, data: dict, sim: dict, default_name: str) ->
     wind, wind_resolved = read_wind_ned(reader, data.get("wind", {}), site["heading"])
     body, body_resolved = read_rigid_body(reader, data["body"])
     initial, initial_resolved = read_sixdof_initial(reader, data["initial"], site, wind)
-    check_altitudes(atmosphere, initial_resolved["altitude"], site["altitude"])
     with core_errors("simulation"):
         earth = _earth(earth_model, sim, site)
         environment = SixDofEnvironment(earth, atmosphere, wind, site["altitude"])
+    check_altitudes(atmosphere, initial_resolved["altitude"], site["altitude"], environment)
     named = "name" in data["body"] or "preset" in data["body"]
     name = reader.string(data, "", "name", body_resolved["name"] if named else default_name)
     resolved = {

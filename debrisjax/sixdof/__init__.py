@@ -23,5 +23,6 @@ from ._rotations import rotation_matrix as rotation_matrix
 from ._setup import SixDofEnvironment as SixDofEnvironment
 from ._setup import SixDofInitial as SixDofInitial
 from ._simulate import ground_offsets as ground_offsets
+from ._simulate import release_range as release_range
 from ._simulate import simulate_sixdof as simulate_sixdof
 from ._wind import WindNED as WindNED

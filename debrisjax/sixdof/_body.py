@@ -63,8 +63,8 @@ class RigidBody(eqx.Module):
     @property
     def inertia(self) -> Float[Array, "3 3"]:
         """The inertia tensor [kg m^2] in body axes."""
-        (ixx, iyy, izz), (ixy, ixz, iyz) = self.moments, self.products
-        return jnp.array([[ixx, -ixy, -ixz], [-ixy, iyy, -iyz], [-ixz, -iyz, izz]])
+        (ixx, iyy, izz), (ixy, ixz, iyz) = self.moments, 0.0 - self.products  # 0 - 0 = +0
+        return jnp.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
 
     def is_physical(self) -> Bool[Array, ""]:
         """Positive definite, and the largest principal moment at most the sum of the other

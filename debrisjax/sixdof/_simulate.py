@@ -53,7 +53,7 @@ def simulate_sixdof(
     check("simulation.atol", atol)
     check("simulation.max_time", max_time)
     if is_concrete((initial.altitude, environment.ground_altitude)) and ground:
-        check("initial.altitude", initial.altitude, _release_range(environment))
+        check("initial.altitude", initial.altitude, release_range(environment))
     body, initial, environment = _as_arrays((body, initial, environment))
     return _simulate(
         body,
@@ -78,7 +78,7 @@ def _as_arrays(tree):
     return jax.tree_util.tree_map(lambda x: jnp.asarray(x, float) if number(x) else x, tree)
 
 
-def _release_range(env: SixDofEnvironment) -> Range:
+def release_range(env: SixDofEnvironment) -> Range:
     """Release altitudes [m]: at or above the ground, at most the atmosphere's top (the
     ground altitude may be traced)."""
     z_max = env.atmosphere.z_max
@@ -126,7 +126,7 @@ def _validated(inputs: _Inputs):
     )
     code = first_invalid(inputs, fields)
     inputs = sanitized(inputs, fields)
-    release = (Checked("initial.altitude", "initial.altitude", _release_range(inputs.env)),)
+    release = (Checked("initial.altitude", "initial.altitude", release_range(inputs.env)),)
     code = jnp.where(code < 0, first_invalid(inputs, release), code)
     inputs = sanitized(inputs, release)
     physical = jax.lax.stop_gradient(inputs.body.is_physical())
