@@ -159,8 +159,9 @@ def test_constant_drag():
     np.testing.assert_array_equal(C_M, 0.0)
     assert float(model.CMq) == 0.0
     assert jax.grad(lambda cd: ConstantDragAero(cd).coefficients(0.3)[1])(1.1) == 1.0
-    with pytest.raises(ValueError, match=r"body\.aero\.CD = 0\.0"):
-        ConstantDragAero(0.0)
+    with pytest.raises(ValueError, match=r"body\.aero\.CD = -0\.1 is not valid: .* \[0, 1000\]"):
+        ConstantDragAero(-0.1)
+    assert float(ConstantDragAero(0.0).coefficients(0.3)[1]) == 0.0  # a vacuum fall, as CD0 = 0
 
 
 @pytest.mark.parametrize(

@@ -90,6 +90,7 @@ def test_config_density_scale_is_checked():
         _constant_density(atmosphere={"model": "constant", "density": 1.2, "density_scale": 0.0})
 
 
+@pytest.mark.slow  # CI's slow step: the default suite's 15-minute budget
 def test_build_case_is_differentiable_and_vmappable():
     s = _constant_density()
 

@@ -93,6 +93,7 @@ def stiff_fragment(cd0=0.8):
     return dj.Body(0.5, 0.3, 0.05, aero, inertia=0.0041)
 
 
+@pytest.mark.slow  # CI's slow step: the default suite's 15-minute budget
 def test_agrees_with_kvaerno5_on_a_stiff_fragment():
     body, controller = stiff_fragment(), diffrax.PIDController(rtol=1e-8, atol=1e-8)
     reference = dj.simulate(body, STIFF_INITIAL, solver="kvaerno5", stepsize_controller=controller)

@@ -237,6 +237,7 @@ def test_chi2_interval():
         np.testing.assert_allclose(ds.chi2_interval(dof, 0.99), expected, rtol=1e-3)
 
 
+@pytest.mark.slow  # CI's slow step: the default suite's 15-minute budget
 def test_gradient_of_mean_range_matches_common_random_numbers(dispersed):
     grad = ds.footprint_gradient(dispersed, "impact_range", "mean", samples=32, seed=3)
     assert grad.samples == 32 and set(grad.gradient) == {"body.aero.CD0", "initial.speed"}

@@ -86,25 +86,22 @@ def sixdof_keys() -> set[str]:
     return {f.key for aero in _AERO for f in _fields(_traced(aero))}
 
 
+_NOT_PHYSICAL = (Checked("body.inertia", "body.moments"), jnp.array([1.0, 1.0, 3.0]))
+"""Principal moments 1, 1, 3 break the triangle inequality: refused as body.inertia (as the
+concrete constructor refuses it) although each moment is inside its range."""
+
+
 @pytest.mark.parametrize("aero", list(_AERO))
 def test_traced_out_of_range_values_are_non_physical(aero):
     nominal = _traced(aero)
     variants = [(f, v) for f in _fields(nominal) for v in _outside(f.range)]
     batch = [nominal] + [_set(nominal, f.path, v) for f, v in variants]
+    batch.append(eqx.tree_at(lambda i: i.body.moments, nominal, _NOT_PHYSICAL[1]))
     impact = jax.vmap(_solve)(jax.tree_util.tree_map(lambda *x: jnp.stack(x), *batch))
     assert int(impact.status[0]) == dj.Status.IMPACT
-    for lane, (field, value) in enumerate(variants, start=1):
+    for lane, (field, value) in enumerate([*variants, _NOT_PHYSICAL], start=1):
         assert int(impact.status[lane]) == dj.Status.NON_PHYSICAL, (field.key, value)
         assert INPUT_KEYS[int(impact.invalid_input[lane])] == field.key, (field.key, value)
-        with pytest.raises(ValueError, match=re.escape(field.key)):
-            check(field.key, value, field.valid)
-
-
-def test_a_traced_inertia_that_is_not_physical_is_non_physical():
-    """Principal moments 1, 1, 3 break the triangle inequality: "non_physical" naming
-    body.inertia, as the concrete constructor refuses it."""
-    nominal = _traced("constant")
-    bad = eqx.tree_at(lambda i: i.body.moments, nominal, jnp.array([1.0, 1.0, 3.0]))
-    impact = jax.vmap(_solve)(jax.tree_util.tree_map(lambda *x: jnp.stack(x), nominal, bad))
-    assert impact.status.tolist() == [dj.Status.IMPACT, dj.Status.NON_PHYSICAL]
-    assert INPUT_KEYS[int(impact.invalid_input[1])] == "body.inertia"
+        if lane <= len(variants):
+            with pytest.raises(ValueError, match=re.escape(field.key)):
+                check(field.key, value, field.valid)

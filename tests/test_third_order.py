@@ -84,6 +84,7 @@ def relative_error(numerical, exact):
     return np.max(np.abs(numerical - exact)) / np.max(np.abs(exact))
 
 
+@pytest.mark.slow  # CI's slow step: the default suite's 15-minute budget
 def test_physical_branch_follows_freefall(freefall):
     flight = dj.simulate(
         BODY,
