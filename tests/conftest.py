@@ -4,6 +4,7 @@ import os
 import pathlib
 
 import jax
+import pytest
 from hypothesis import settings
 
 jax.config.update("jax_enable_x64", True)
@@ -24,3 +25,27 @@ REFERENCE = pathlib.Path(__file__).resolve().parent / "data"  # provenance: data
 settings.register_profile("default", derandomize=True, print_blob=True)
 settings.register_profile("explore", derandomize=False)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+
+SLOW_NOTEBOOKS = frozenset(
+    {
+        "01_base_configuration.ipynb",
+        "02_sensitivity_initial_conditions.ipynb",
+        "03_sensitivity_body_data.ipynb",
+        "04_models_compared.ipynb",
+        "05_footprint_and_safety_area.ipynb",
+        "06_sensitivity.ipynb",
+    }
+)
+"""Notebooks (run by nbmake) of CI's slow step: the paper reproductions and the sensitivity
+demos, whose claims are also tests here (together 8 minutes of the default suite's 2
+workers); 07 (calibration from a video) and 08 (6-DOF, check cases) run in the default suite.
+The hook is here, not in notebooks/conftest.py: a second module named `conftest` would shadow
+this one for `from conftest import REFERENCE`."""
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(config, items):
+    """Mark the notebooks of `SLOW_NOTEBOOKS` slow (before `-m 'not slow'` deselects)."""
+    for item in items:
+        if item.path.name in SLOW_NOTEBOOKS:
+            item.add_marker(pytest.mark.slow)
