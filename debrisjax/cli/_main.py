@@ -242,11 +242,17 @@ def _simulate(args) -> int:
         )
         if summary["branch_point_time_s"] is not None:
             print(f"  branch point  {summary['branch_point_time_s']:.6f} s")
+    return _report_written(paths, summary["status"])
+
+
+def _report_written(paths, status: str) -> int:
+    """Print the files written; the exit code of one fall with this status (1 unless an
+    impact, with the reason on stderr)."""
     print("wrote:")
     for path in paths:
         print(f"  {path}")
-    if summary["status"] != "impact":
-        print(f"simulation failed: status {summary['status']} (no ground impact)", file=sys.stderr)
+    if status != "impact":
+        print(f"simulation failed: status {status} (no ground impact)", file=sys.stderr)
         return 1
     return 0
 
@@ -274,13 +280,7 @@ def _simulate_sixdof(scenario, args, figures) -> int:
     print(f"  downrange     {summary['impact_downrange_m'] / 1e3:.4f} km")
     print(f"  crossrange    {summary['impact_crossrange_m'] / 1e3:.4f} km")
     print(f"  impact speed  {summary['impact_speed_mps']:.2f} m/s")
-    print("wrote:")
-    for path in paths:
-        print(f"  {path}")
-    if summary["status"] != "impact":
-        print(f"simulation failed: status {summary['status']} (no ground impact)", file=sys.stderr)
-        return 1
-    return 0
+    return _report_written(paths, summary["status"])
 
 
 def _cached_sixdof_simulation(scenario):

@@ -4,11 +4,11 @@ import diffrax
 import equinox as eqx
 import jax
 import jax.numpy as jnp
-import numpy as np
 import optimistix as optx
 
 from .._ranges import INPUT_KEYS, Checked, Range, check, first_invalid, sanitized, under
 from .._segments import _solver_status
+from .._simulate import _blank_if_invalid, _output_times
 from .._solvers import resolve_solver
 from .._status import Status
 from .._validation import is_concrete
@@ -84,19 +84,6 @@ def release_range(env: SixDofEnvironment) -> Range:
     z_max = env.atmosphere.z_max
     safe = jnp.minimum(env.ground_altitude + 1e3, 0.5 * (env.ground_altitude + z_max))
     return Range(env.ground_altitude, z_max, True, True, "m", safe)
-
-
-def _output_times(saveat, max_time):
-    if saveat is None:
-        return None
-    if np.ndim(saveat) == 0:
-        check("simulation.output_step", saveat)
-        count = int(np.floor(float(max_time) / float(saveat) + 1e-9)) + 1
-        return jnp.asarray(np.arange(count) * float(saveat))
-    times = jnp.asarray(saveat, float)
-    if is_concrete(times) and (np.any(np.diff(np.asarray(times)) < 0) or np.any(times < 0)):
-        raise ValueError("saveat times must be non-negative and non-decreasing")
-    return times
 
 
 class _Inputs(eqx.Module):
@@ -264,14 +251,3 @@ def _located_observables(t, y, body, initial, env) -> dict:
         initial, env, columns["latitude"], columns["longitude"]
     )
     return columns
-
-
-def _blank_if_invalid(flight: SixDofFlight, invalid) -> SixDofFlight:
-    """NaN in every float output of a fall with an invalid input (computed from stand-ins)."""
-
-    def blank(leaf):
-        if jnp.issubdtype(leaf.dtype, jnp.floating):
-            return jnp.where(invalid < 0, leaf, jnp.nan)
-        return leaf
-
-    return jax.tree_util.tree_map(blank, flight)
