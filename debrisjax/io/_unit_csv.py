@@ -16,9 +16,12 @@ from ._safety_units import unit_scale
 _HEADER = re.compile(r"^\s*([A-Za-z_]\w*)\s*(?:\[(.*)\])?\s*$")
 
 
-def read_columns(path: pathlib.Path, columns: dict[str, str], key: str) -> dict[str, np.ndarray]:
+def read_columns(
+    path: pathlib.Path, columns: dict[str, str], key: str, default_units: dict | None = None
+) -> dict[str, np.ndarray]:
     """{name: (n,) SI values} of the `columns` ({name: dimension}) of the CSV file at `path`;
-    `key` is the config key that named the file. Raises `ConfigError` for a missing column, a
+    `key` is the config key that named the file; `default_units` ({name: unit}) gives the unit
+    of a column whose header has none (default SI). Raises `ConfigError` for a missing column, a
     unit of the wrong dimension and a value that is not a finite number (with its line and
     column); messages never quote the file's contents."""
     where = f"{key} = {str(path)!r}"
@@ -60,5 +63,7 @@ def read_columns(path: pathlib.Path, columns: dict[str, str], key: str) -> dict[
                 "finite number",
                 key=key,
             )
-        out[name] = values * scales.get(name, 1.0)
+        default = (default_units or {}).get(name)
+        scale = 1.0 if default is None else unit_scale(default, columns[name], name)
+        out[name] = values * scales.get(name, scale)
     return out

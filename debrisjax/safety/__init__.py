@@ -18,6 +18,7 @@ from ._envelope import safety_summary as safety_summary
 from ._gravity_turn import GravityTurn as GravityTurn
 from ._population import POPULATION_COLUMNS as POPULATION_COLUMNS
 from ._population import PopulationStrip as PopulationStrip
+from ._population_grid import PopulationGrid as PopulationGrid
 from ._run import SafetyRun as SafetyRun
 from ._run import run_safety_area as run_safety_area
 from ._run import sample_keys as sample_keys

@@ -16,33 +16,48 @@ is reported to show how well the populated cells were sampled.
 
 import numpy as np
 
+PLANAR_NOTE = "planar model: every impact is taken on the ground track (y = 0)"
+
 
 def expected_casualties(config, run) -> dict:
-    """The content of casualties.json for `run` of `config` (which has a population)."""
+    """The content of casualties.json for `run` of `config` (which has a population strip)."""
     population = config.population
+
+    def lookup(f: int, c: int):
+        x = run.impact_x(f, c)
+        outside = int(np.count_nonzero(population.cell_of(x) < 0))
+        return population.density_at(x), {"outside_strip": outside}
+
+    return casualty_report(config, run, lookup, {"cross_range_note": PLANAR_NOTE})
+
+
+def casualty_report(config, run, lookup, notes: dict) -> dict:
+    """casualties.json of the module docstring; `lookup(f, c)` gives the density [people/m^2]
+    (n,) at the impacts of class c at failure time f and extra per-class counts {name: int};
+    `notes` are added to the top level."""
     level = config.confidence
     quantiles = [(1.0 - level) / 2.0, (1.0 + level) / 2.0]
     times, replicates = [], []
     for f, time in enumerate(run.failure_times):
         classes, total = [], np.zeros(config.bootstrap)
         for c, fragment in enumerate(config.fragments):
-            x = run.impact_x(f, c)
-            density = population.density_at(x)
+            density, counts = lookup(f, c)
             weight = fragment.count * fragment.casualty_area
             rng = np.random.default_rng([run.seed, f, fragment.stream])
             boot = _bootstrap_means(density, config.bootstrap, rng) * weight
             total += boot
+            landed = density.size > 0
             classes.append(
                 {
                     "name": fragment.name,
                     "count": fragment.count,
                     "casualty_area_m2": fragment.casualty_area,
-                    "impacts": int(x.size),
+                    "impacts": int(density.size),
                     "hits": int(np.count_nonzero(density > 0.0)),
-                    "outside_strip": int(np.count_nonzero(population.cell_of(x) < 0)),
-                    "mean_density_per_m2": float(density.mean()) if x.size else None,
-                    "ec": float(weight * density.mean()) if x.size else None,
-                    "ec_interval": np.quantile(boot, quantiles).tolist() if x.size else None,
+                    **counts,
+                    "mean_density_per_m2": float(density.mean()) if landed else None,
+                    "ec": float(weight * density.mean()) if landed else None,
+                    "ec_interval": np.quantile(boot, quantiles).tolist() if landed else None,
                 }
             )
         replicates.append(total)
@@ -60,11 +75,11 @@ def expected_casualties(config, run) -> dict:
         )
     return {
         "name": config.name,
-        "population": population.source,
+        "population": config.population.source,
         "method": "Ec = sum over classes of count * casualty_area * mean density at the impacts",
         "confidence": level,
         "bootstrap": config.bootstrap,
-        "cross_range_note": "planar model: every impact is taken on the ground track (y = 0)",
+        **notes,
         "failure_times": times,
         "total": _total(config, times, replicates, quantiles),
     }
