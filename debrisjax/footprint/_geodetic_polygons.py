@@ -1,0 +1,82 @@
+"""Local-plane polygons on the WGS84 ellipsoid as RFC 7946 geometries, and their geodesic areas.
+
+A polygon of the local frame [m] (the site's azimuthal equidistant plane, `local_to_geodetic`)
+is densified in that plane, every vertex is mapped to longitude, latitude [deg], and the result
+is made RFC 7946-correct (section 3.1.6 and 3.1.9) by the `antimeridian` package's
+`fix_polygon`: rings crossing the antimeridian are cut into parts on each side (longitudes in
+[-180, 180], crossings on the great circle), a ring around a pole is closed along the pole
+(which pole a ring encloses is decided in the local plane, where the pole is a point), exterior
+rings run counterclockwise and holes clockwise. A hole around a pole is not supported.
+"""
+
+import antimeridian
+import numpy as np
+import pyproj
+import shapely
+from shapely.geometry import MultiPolygon, Point, Polygon
+from shapely.geometry.polygon import orient
+
+from .._validation import check_range
+from ._geodetic import LaunchSite, local_to_geodetic
+
+_GEOD = pyproj.Geod(ellps="WGS84")
+
+
+def to_geodetic_geometry(
+    site: LaunchSite, geometry_local, *, max_segment: float = 1000.0
+) -> Polygon | MultiPolygon:
+    """`geometry_local` (a shapely Polygon or MultiPolygon, x, y [m]) in longitude, latitude
+    [deg]: edges densified in the local plane to at most `max_segment` [m] (> 0), cut at the
+    antimeridian, pole-enclosing rings closed along the pole, RFC 7946 winding."""
+    check_range("max_segment", max_segment, low=0.0, unit="m")
+    parts = _polygon_parts("geometry_local", geometry_local)
+    poles = {sign: Point(_pole_local(site, sign)) for sign in (1, -1)}
+    fixed = []
+    for part in parts:
+        part = orient(shapely.segmentize(part, max_segment), 1.0)
+        shell = Polygon(part.exterior)
+        lonlat = Polygon(
+            _ring_lonlat(site, part.exterior), [_ring_lonlat(site, r) for r in part.interiors]
+        )
+        result = antimeridian.fix_polygon(
+            lonlat,
+            force_north_pole=shell.contains(poles[1]),
+            force_south_pole=shell.contains(poles[-1]),
+            fix_winding=False,
+        )
+        fixed.extend(_polygon_parts("fixed geometry", result))
+    fixed = [orient(p, 1.0) for p in fixed]
+    return fixed[0] if len(fixed) == 1 else MultiPolygon(fixed)
+
+
+def geodesic_area(geometry_lonlat) -> float:
+    """Area [m^2] on the WGS84 ellipsoid of a shapely Polygon or MultiPolygon in longitude,
+    latitude [deg] with RFC 7946 winding (edges read as geodesics; Karney 2013 by
+    `pyproj.Geod.geometry_area_perimeter`, which counts clockwise holes negative)."""
+    parts = _polygon_parts("geometry_lonlat", geometry_lonlat)
+    return float(sum(_GEOD.geometry_area_perimeter(orient(p, 1.0))[0] for p in parts))
+
+
+def _polygon_parts(name: str, geometry) -> list[Polygon]:
+    if isinstance(geometry, Polygon):
+        return [geometry]
+    if isinstance(geometry, MultiPolygon):
+        return list(geometry.geoms)
+    raise ValueError(
+        f"{name} is a {type(geometry).__name__}: it must be a shapely Polygon or MultiPolygon"
+    )
+
+
+def _ring_lonlat(site: LaunchSite, ring) -> np.ndarray:
+    """(M, 2) longitude, latitude [deg] of a local ring's vertices."""
+    xy = np.asarray(ring.coords)
+    latitude, longitude = local_to_geodetic(site, xy[:, 0], xy[:, 1])
+    return np.stack([longitude, latitude], axis=1)
+
+
+def _pole_local(site: LaunchSite, sign: int) -> tuple[float, float]:
+    """Local x, y [m] of the north (sign 1) or south (-1) pole: its geodesic distance and
+    azimuth from the site, placed as `local_to_geodetic` places points."""
+    azimuth, _, distance = _GEOD.inv(site.longitude, site.latitude, 0.0, 90.0 * sign)
+    angle = np.radians(site.azimuth - azimuth)
+    return distance * np.cos(angle), distance * np.sin(angle)
