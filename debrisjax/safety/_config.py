@@ -5,8 +5,10 @@ import dataclasses
 
 import numpy as np
 
+from ..footprint import LaunchSite
 from ._catalog import FragmentClass
 from ._population import PopulationStrip
+from ._population_grid import PopulationGrid
 from ._trajectory import NominalTrajectory
 
 
@@ -17,14 +19,16 @@ class SafetyConfig:
     the default `samples` per class and failure time and `seed`, the `containment` level, and
     the `bootstrap` resample count and `confidence` level of the confidence intervals, and the
     `lanes` of the compiled solves.
-    `resolved`: the config in SI (JSON-serialisable)."""
+    `resolved`: the config in SI (JSON-serialisable). `model`: "planar" or "sixdof"; a 6-DOF
+    config has a launch `site` (`footprint.LaunchSite`), 6-DOF class scenarios and an optional
+    `PopulationGrid` population."""
 
     name: str
     trajectory: NominalTrajectory
     failure_times: np.ndarray
     probabilities: np.ndarray | None
     fragments: tuple[FragmentClass, ...]
-    population: PopulationStrip | None
+    population: PopulationStrip | PopulationGrid | None
     samples: int
     seed: int
     containment: float
@@ -32,3 +36,5 @@ class SafetyConfig:
     confidence: float
     lanes: int
     resolved: dict
+    model: str = "planar"
+    site: LaunchSite | None = None

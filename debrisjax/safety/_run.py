@@ -70,11 +70,13 @@ def _draw(dispersion, breakup, keys):
     return jax.vmap(one)(keys)
 
 
-def _draw_samples(fragment, seed: int, failure_index: int, ids: np.ndarray):
-    """(dispersed values {key path: (k,)}, delta_v (k,), direction (k,)) of samples `ids`."""
+def draw_samples(fragment, seed: int, failure_index: int, ids: np.ndarray, draw=_draw):
+    """`draw(dispersion, breakup, keys)` of the keys of samples `ids` of `fragment` at failure
+    time number `failure_index`, in padded blocks of `DRAW_BLOCK`: by default (dispersed values
+    {key path: (k,)}, delta_v (k,), direction (k,))."""
     padded = np.resize(ids, -(-len(ids) // DRAW_BLOCK) * DRAW_BLOCK)  # repeats ids to fill
     blocks = [
-        _draw(
+        draw(
             fragment.scenario.dispersion,
             fragment.breakup,
             sample_keys(seed, failure_index, fragment.stream, padded[start : start + DRAW_BLOCK]),
@@ -105,15 +107,8 @@ def run_safety_area(config, *, samples=None, seed=None, lanes=None, progress=Non
         solver = ChunkSolver(scenario, (*scenario.dispersion.names, *RELEASE_KEYS), lanes)
         for f in range(len(config.failure_times)):
             state = {key: float(values[f]) for key, values in nominal.items()}
-            inputs = _inputs(fragment, state, *_draw_samples(fragment, seed, f, ids))
-            blocks = []
-            for start in range(0, samples, solver.lanes):
-                block = {name: inputs[name][start : start + solver.lanes] for name in solver.names}
-                blocks.append(solver(block))
-                if progress is not None:
-                    progress(len(block["initial.x"]))
-            outputs = {k: np.concatenate([b[k] for b in blocks]) for k in blocks[0]}
-            impacts[f][c] = {"sample_id": ids, **inputs, **outputs}
+            inputs = _inputs(fragment, state, *draw_samples(fragment, seed, f, ids))
+            impacts[f][c] = {"sample_id": ids, **inputs, **solve_blocks(solver, inputs, progress)}
     return SafetyRun(
         failure_times=np.asarray(config.failure_times),
         nominal=nominal,
@@ -123,6 +118,19 @@ def run_safety_area(config, *, samples=None, seed=None, lanes=None, progress=Non
         seed=seed,
         impacts=tuple(tuple(row) for row in impacts),
     )
+
+
+def solve_blocks(solver, inputs: dict, progress=None) -> dict[str, np.ndarray]:
+    """`solver`'s outputs {column: (k,)} for `inputs` {key path: (k,)}, solved in blocks of
+    `solver.lanes`, `progress(n)` called after each block of n."""
+    count = len(next(iter(inputs.values())))
+    blocks = []
+    for start in range(0, count, solver.lanes):
+        block = {name: inputs[name][start : start + solver.lanes] for name in solver.names}
+        blocks.append(solver(block))
+        if progress is not None:
+            progress(min(solver.lanes, count - start))
+    return {k: np.concatenate([b[k] for b in blocks]) for k in blocks[0]}
 
 
 def _inputs(fragment, state: dict, values: dict, dv, direction) -> dict[str, np.ndarray]:
