@@ -23,11 +23,12 @@ solver = "auto" is decided from its nominal body, released at the vehicle's stat
 failure time (one solver per class).
 """
 
+import dataclasses
+
 from .._config_error import ConfigError
 from ..distributions import LogNormal, TruncatedNormal, Uniform
-from ..safety import RELEASE_KEYS, Breakup, Fixed, FragmentClass, Maxwell
+from ..safety import RELEASE_KEYS, SIXDOF_RELEASE_KEYS, Breakup, Fixed, FragmentClass, Maxwell
 from ._config import read_simulation, scenario_from_dict
-from ._model_choice import planar_only
 from ._schema import Reader
 
 DELTA_V = {
@@ -88,6 +89,30 @@ def read_delta_v(reader: Reader, spec, where: str) -> tuple[Breakup, dict]:
     return Breakup(magnitude), {"dist": dist, **v}
 
 
+@dataclasses.dataclass(frozen=True)
+class FragmentModel:
+    """What differs between the models' classes: the keys of [fragment.initial] with their
+    defaults, the release keys a class may not disperse (and why), and the config's shared
+    [dispersion] table added to every class's (6-DOF only)."""
+
+    initial: dict
+    release_keys: tuple[str, ...]
+    release_source: str
+    shared_dispersion: dict | None = None
+
+
+PLANAR_FRAGMENTS = FragmentModel(
+    {"angle_of_attack": 0.0, "pitch_rate": 0.0}, RELEASE_KEYS,
+    "(x, altitude, speed, flight-path angle) comes from the nominal trajectory and [breakup] "
+    "delta_v",
+)  # fmt: skip
+SIXDOF_FRAGMENTS = FragmentModel(
+    {"rates": [0.0, 0.0, 0.0]}, SIXDOF_RELEASE_KEYS,
+    "(release point, altitude, velocity, attitude) comes from the nominal trajectory, [breakup] "
+    "delta_v and the random attitude",
+)  # fmt: skip
+
+
 def read_class_simulation(reader: Reader, table: dict, where: str) -> dict:
     """The `CLASS_SIMULATION_KEYS` given in a [[fragment]] table, checked as in [simulation]
     (`read_simulation`), errors named under `where`."""
@@ -97,12 +122,19 @@ def read_class_simulation(reader: Reader, table: dict, where: str) -> dict:
 
 
 def read_fragment(
-    reader: Reader, data, index: int, shared: dict, placeholder: dict, default_breakup
+    reader: Reader,
+    data,
+    index: int,
+    shared: dict,
+    placeholder: dict,
+    default_breakup,
+    model: FragmentModel = PLANAR_FRAGMENTS,
 ) -> FragmentClass:
     """[[fragment]] number `index` -> its `FragmentClass`. `shared` holds the [atmosphere],
-    [wind] and [simulation] tables of every class, `placeholder` the release state of its
-    [initial], `default_breakup` the (Breakup, resolved) of [breakup]. The class's solver,
-    rtol, atol and max_steps replace those of the shared [simulation]."""
+    [wind] and [simulation] tables of every class (and [site], [earth] for 6-DOF),
+    `placeholder` the release state of its [initial], `default_breakup` the (Breakup,
+    resolved) of [breakup]. The class's solver, rtol, atol and max_steps replace those of the
+    shared [simulation]."""
     where = f"fragment[{index}]"
     t = reader.table(
         data, where, FRAGMENT_KEYS, required=("name", "count", "casualty_area", "body")
@@ -125,28 +157,26 @@ def read_fragment(
     else:
         breakup, breakup_resolved = default_breakup
     overrides = read_class_simulation(reader, t, where)
-    attitude = reader.table(
-        t.get("initial", {}), f"{where}.initial", ("angle_of_attack", "pitch_rate")
-    )
+    attitude = reader.table(t.get("initial", {}), f"{where}.initial", tuple(model.initial))
+    dispersion = _dispersion(t.get("dispersion"), model.shared_dispersion, where)
     config = {
         "name": name,
         "body": t["body"],
-        "initial": {"angle_of_attack": 0.0, **placeholder, **attitude},
+        "initial": {**model.initial, **placeholder, **attitude},
         **shared,
-        **({"dispersion": t["dispersion"]} if "dispersion" in t else {}),
+        **({"dispersion": dispersion} if dispersion else {}),
     }
     simulation = shared.get("simulation", {})
     if overrides and isinstance(simulation, dict):  # else scenario_from_dict reports the table
         config["simulation"] = {**simulation, **overrides}
     try:
-        scenario = planar_only(scenario_from_dict(config, reader.base_dir), "safety-area")
+        scenario = scenario_from_dict(config, reader.base_dir)
     except ConfigError as exc:
         raise _in_fragment(exc, where, name) from None
     for key in scenario.dispersion.names:
-        if key in RELEASE_KEYS:
+        if key in model.release_keys:
             raise ConfigError(
-                f'{where}.dispersion."{key}": the release state (x, altitude, speed, '
-                "flight-path angle) comes from the nominal trajectory and [breakup] delta_v; "
+                f'{where}.dispersion."{key}": the release state {model.release_source}; '
                 "disperse only other keys",
                 key=f'{where}.dispersion."{key}"',
             )
@@ -157,10 +187,30 @@ def read_fragment(
         "delta_v": breakup_resolved,
         **overrides,
         "body": scenario.resolved["body"],
-        "initial": {k: scenario.resolved["initial"][k] for k in ("angle_of_attack", "pitch_rate")},
-        **({"dispersion": scenario.resolved["dispersion"]} if "dispersion" in t else {}),
+        "initial": {k: scenario.resolved["initial"][k] for k in model.initial},
+        **({"dispersion": scenario.resolved["dispersion"]} if dispersion else {}),
     }
     return FragmentClass(name, count, area, scenario, breakup, resolved)
+
+
+def _dispersion(own, shared, where: str) -> dict | None:
+    """A class's [fragment.dispersion] with the config's shared [dispersion] added; a key in
+    both is an error (multivariate_normal lists are joined)."""
+    if shared is None or not isinstance(own, dict | None):
+        return own  # a non-table is reported by the dispersion reader
+    merged = dict(own or {})
+    for key, spec in shared.items():
+        if key == "multivariate_normal":
+            listed = lambda v: v if isinstance(v, list) else [v]  # noqa: E731
+            merged[key] = listed(spec) + listed(merged.get(key, []))
+        elif key in merged:
+            raise ConfigError(
+                f'{where}.dispersion."{key}": also in the shared [dispersion]; give each key once',
+                key=f'{where}.dispersion."{key}"',
+            )
+        else:
+            merged[key] = spec
+    return merged
 
 
 def _in_fragment(exc: ConfigError, where: str, name: str) -> ConfigError:

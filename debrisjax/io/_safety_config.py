@@ -13,13 +13,20 @@ Schema (a plain number is SI; a string carries units):
                     probability of a failure at each time per launch, each in [0, 1], sum <= 1)
     [breakup]       delta_v = { dist = ... } (see `debrisjax.io._fragment_catalog`)
     [[fragment]]    the classes of the catalog (see `debrisjax.io._fragment_catalog`)
-    [population]    strip = "file.csv" (see `debrisjax.io.read_population_strip`)
+    [population]    strip = "file.csv" (see `debrisjax.io.read_population_strip`); 6-DOF:
+                    grid = "file.csv" or "file.geojson" (`debrisjax.io.read_population_grid`)
     [safety]        samples = 100 (per class and failure time), seed = 0, containment = 0.99
                     (probability of the containment intervals), bootstrap = 1000 (resamples of
                     the confidence intervals), confidence = 0.95 (their level), lanes = 64
                     (fragments per compiled vmapped solve: speed only, results do not change)
     [atmosphere], [wind], [simulation]   as in a scenario, shared by every class (a class may
                     set its own solver, rtol, atol, max_steps)
+
+With [simulation] model = "sixdof" (`debrisjax.io._safety_sixdof`): [site] latitude,
+longitude, azimuth (required: the launch site and azimuth of the trajectory's downrange x),
+altitude; [earth], [wind] in 6-DOF syntax; [dispersion] (optional) added to every class's
+dispersion (e.g. "wind.speed_factor", "wind.rotation"); the class bodies in 6-DOF syntax and
+[fragment.initial] rates = [p, q, r] (default 0).
 """
 
 import dataclasses
@@ -31,8 +38,12 @@ from .._config_error import ConfigError
 from .._constants import G0
 from ..montecarlo import DEFAULT_LANES
 from ..safety import FragmentClass, GravityTurn, SafetyConfig
+from ..scenario import SIXDOF_MODEL
 from ._config import read_simulation, read_toml
-from ._fragment_catalog import read_delta_v, read_fragment
+from ._fragment_catalog import PLANAR_FRAGMENTS, read_delta_v, read_fragment
+from ._model_choice import is_sixdof
+from ._population_grid import read_population_grid
+from ._safety_sixdof import SIXDOF_KEYS, check_planar_tables, sixdof_fragments
 from ._safety_tables import read_nominal_trajectory, read_population_strip
 from ._safety_units import quantity
 from ._schema import Reader
@@ -40,7 +51,7 @@ from ._units import parse_quantity
 
 TOP_KEYS = (
     "name", "launch", "failure", "breakup", "fragment", "population", "safety",
-    "atmosphere", "wind", "simulation",
+    "atmosphere", "wind", "simulation", *SIXDOF_KEYS,
 )  # fmt: skip
 GRAVITY_TURN = {
     "mass": "mass",
@@ -92,15 +103,20 @@ def safety_config_from_dict(
                 key=f"failure.times[{i}]",
             )
     probabilities = _probabilities(failure.get("probabilities"), len(times))
-    fragments = _read_fragments(reader, data, {k: float(v[0]) for k, v in states.items()})
+    first = {k: float(v[0]) for k, v in states.items()}
+    sixdof = is_sixdof(data)
+    if sixdof:
+        fragments, model, site_resolved = sixdof_fragments(reader, data, first, _read_fragments)
+    else:
+        check_planar_tables(data)
+        fragments, model, site_resolved = _read_fragments(reader, data, first), None, {}
+    atmosphere = _atmosphere(fragments[0].scenario)
     for i, altitude in enumerate(states["altitude"]):
         try:
-            fragments[0].scenario.atmosphere.check_altitude(
-                altitude, f"failure.times[{i}] altitude"
-            )
+            atmosphere.check_altitude(altitude, f"failure.times[{i}] altitude")
         except ValueError as exc:
             raise ConfigError(str(exc), key=f"failure.times[{i}]") from None
-    population, population_resolved = _read_population(reader, data.get("population"))
+    population, population_resolved = _read_population(reader, data.get("population"), sixdof)
     s = reader.table(data.get("safety", {}), "safety", SAFETY_KEYS)
     safety = {
         "samples": reader.integer(s, "safety", "samples", 100, low=2),
@@ -122,6 +138,7 @@ def safety_config_from_dict(
         "safety": safety,
         **{k: fragments[0].scenario.resolved[k] for k in ("atmosphere", "wind")},
         "simulation": read_simulation(Reader(reader.base_dir), sim),  # without class overrides
+        **site_resolved,
     }
     return SafetyConfig(
         name=name,
@@ -132,6 +149,7 @@ def safety_config_from_dict(
         population=population,
         **safety,
         resolved=resolved,
+        **({} if model is None else {"model": "sixdof", "site": model}),
     )
 
 
@@ -222,7 +240,16 @@ def _read_launch(reader: Reader, data, duration: float, ground: float):
     return ascent.simulate(max(duration, ascent.step)), {"gravity_turn": resolved}
 
 
-def _read_fragments(reader: Reader, data: dict, placeholder: dict) -> tuple[FragmentClass, ...]:
+def _atmosphere(scenario):
+    """The atmosphere of a class scenario (planar or 6-DOF)."""
+    return (
+        scenario.environment.atmosphere if scenario.model == SIXDOF_MODEL else scenario.atmosphere
+    )
+
+
+def _read_fragments(
+    reader: Reader, data: dict, placeholder: dict, model=PLANAR_FRAGMENTS, shared_keys=()
+) -> tuple[FragmentClass, ...]:
     raw = data["fragment"]
     if not isinstance(raw, list) or not raw:
         raise ConfigError(
@@ -233,9 +260,10 @@ def _read_fragments(reader: Reader, data: dict, placeholder: dict) -> tuple[Frag
     if "breakup" in data:
         b = reader.table(data["breakup"], "breakup", ("delta_v",), required=("delta_v",))
         default = read_delta_v(reader, b["delta_v"], "breakup.delta_v")
-    shared = {k: data[k] for k in ("atmosphere", "wind", "simulation") if k in data}
+    tables = ("atmosphere", "wind", "simulation", *shared_keys)
+    shared = {k: data[k] for k in tables if k in data}
     fragments = tuple(
-        read_fragment(reader, f, i, shared, placeholder, default) for i, f in enumerate(raw)
+        read_fragment(reader, f, i, shared, placeholder, default, model) for i, f in enumerate(raw)
     )
     names = [f.name for f in fragments]
     for i, name in enumerate(names):
@@ -249,12 +277,15 @@ def _read_fragments(reader: Reader, data: dict, placeholder: dict) -> tuple[Frag
     return fragments
 
 
-def _read_population(reader: Reader, data):
+def _read_population(reader: Reader, data, sixdof: bool):
+    """[population]: a strip (planar) or a grid (6-DOF) -> (population, resolved)."""
     if data is None:
         return None, {}
-    t = reader.table(data, "population", ("strip",), required=("strip",))
-    path = reader.file(t, "population", "strip")
-    return read_population_strip(path), {"strip": str(path)}
+    key = "grid" if sixdof else "strip"
+    t = reader.table(data, "population", (key,), required=(key,))
+    path = reader.file(t, "population", key)
+    read = read_population_grid if sixdof else read_population_strip
+    return read(path, f"population.{key}"), {key: str(path)}
 
 
 def _fraction(reader: Reader, table: dict, path: str, key: str, default: float) -> float:
