@@ -34,6 +34,7 @@ from ._geodetic_formats import write_kml as write_kml
 from ._memory import check_fits as check_fits
 from ._model_choice import planar_only as planar_only
 from ._population_grid import read_population_grid as read_population_grid
+from ._safety_2d_report import write_safety_2d_results as write_safety_2d_results
 from ._safety_config import load_safety_config as load_safety_config
 from ._safety_config import safety_config_from_dict as safety_config_from_dict
 from ._safety_report import safety_rows as safety_rows

@@ -10,6 +10,7 @@ from ._flight import plot_flight as plot_flight
 from ._footprint import plot_footprint as plot_footprint
 from ._overlay import plot_overlay as plot_overlay
 from ._overlay import plot_sweep as plot_sweep
+from ._safety_area_2d import plot_safety_area_2d as plot_safety_area_2d
 from ._save import save_png as save_png
 from ._sixdof import plot_sixdof_flight as plot_sixdof_flight
 from ._tornado import plot_tornado as plot_tornado
