@@ -1,5 +1,6 @@
 """Figures of simulated falls (planar and 6-DOF), calibrations, impact footprints and
-safety-area envelopes (matplotlib, Agg canvas, no pyplot state)."""
+safety-area envelopes (matplotlib, Agg canvas, no pyplot state), and the interactive,
+self-contained footprint / safety-area map (folium, Leaflet inlined)."""
 
 from ._animation import animate_flight as animate_flight
 from ._calibration import plot_calibration_fit as plot_calibration_fit
@@ -8,6 +9,8 @@ from ._calibration import write_calibration_figures as write_calibration_figures
 from ._envelope import plot_envelope as plot_envelope
 from ._flight import plot_flight as plot_flight
 from ._footprint import plot_footprint as plot_footprint
+from ._map import footprint_map as footprint_map
+from ._map import save_map as save_map
 from ._overlay import plot_overlay as plot_overlay
 from ._overlay import plot_sweep as plot_sweep
 from ._save import save_png as save_png
