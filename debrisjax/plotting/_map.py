@@ -236,8 +236,14 @@ def _population_layer(population) -> _Layer:
         weight=0.0,
         fill_opacity=POPULATION_OPACITY,
         swatch=f"linear-gradient(to right, {POPULATION_SCALE[0]}, {POPULATION_SCALE[1]})",
-        note=f"population: {density.min():.3g} to {density.max():.3g} people/km^2 (log scale)",
+        note=f"population: {_span(density)} people/km^2 (log colour scale)",
     )
+
+
+def _span(values: np.ndarray) -> str:
+    """ "low to high" of `values`, or the one value."""
+    low, high = f"{values.min():.3g}", f"{values.max():.3g}"
+    return low if low == high else f"{low} to {high}"
 
 
 def _blend(low: str, high: str, share: float) -> str:
