@@ -213,6 +213,29 @@ def test_impacts_beyond_the_limit_are_subsampled_with_a_note():
     assert "20000 of 25000 points shown" in html
 
 
+class _Cells:
+    """A population grid as safety.PopulationGrid shows itself to the map."""
+
+    def cell_polygons(self):
+        boxes = [shapely.box(x, 0.0, x + 0.1, 0.1) for x in (0.0, 0.1, 0.2, 0.3)]
+        return list(zip(boxes, [1.0, 10.0, 10_000.0, 0.0], strict=True))
+
+
+def test_population_cells_are_shaded_on_a_log_scale():
+    """Densities 1, 10 and 10^4 people/km^2 sit at 0, 1/4 and 1 of the way from #c7e9c0 to
+    #00441b: #c7e9c0, (199 - 199/4, 233 - 165/4, 192 - 165/4) rounded = #95c097, #00441b;
+    the empty cell is left out."""
+    html = footprint_map(population=_Cells(), tiles=False).get_root().render()
+    assert all(f'"{c}"' in html for c in ("#c7e9c0", "#95c097", "#00441b"))
+    assert '"10 people/km^2"' in html and '"0 people/km^2"' not in html
+    assert "population: 1 to 1e+04 people/km^2" in html
+
+
+def test_the_notebook_view_links_no_asset():
+    html = footprint_map(site=(0.0, 0.0))._repr_html_()
+    assert "Leaflet 1.9.4" in html and "src=&quot;http" not in html and "<script src=" not in html
+
+
 @pytest.mark.parametrize(
     "keywords, message",
     [

@@ -91,7 +91,7 @@ def footprint_map(
     notes = tuple(layer.note for layer in layers if layer.note)
     Legend([(g.name, g.swatch) for g in layers], title, notes).add_to(fmap)
     shown = np.concatenate([g.lonlat() for g in layers[len(cells) :] or layers])
-    fmap.fit_bounds([shown.min(axis=0)[::-1].tolist(), shown.max(axis=0)[::-1].tolist()])
+    fmap.fit_bounds(_positions(np.array([shown.min(axis=0), shown.max(axis=0)])[:, ::-1]))
     if title:
         fmap.get_root().title = title
     return fmap
