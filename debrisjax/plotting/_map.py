@@ -4,6 +4,7 @@ self-contained Leaflet page (every asset inlined: it works offline), each a togg
 with its own colour, a legend and a scale bar."""
 
 import dataclasses
+import html
 import pathlib
 
 import folium
@@ -93,7 +94,7 @@ def footprint_map(
     shown = np.concatenate([g.lonlat() for g in layers[len(cells) :] or layers])
     fmap.fit_bounds(_positions(np.array([shown.min(axis=0), shown.max(axis=0)])[:, ::-1]))
     if title:
-        fmap.get_root().title = title
+        fmap.get_root().title = html.escape(title)
     return fmap
 
 
