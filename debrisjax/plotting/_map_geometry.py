@@ -1,7 +1,7 @@
-"""The map's inputs as GeoJSON for Leaflet: points, paths and polygons in degrees, every
-longitude moved by whole turns next to one central longitude, so that a footprint across the
-antimeridian is drawn in one piece (Leaflet draws a longitude of 181 deg east of 179 deg, and
-one of -179 deg half a world away)."""
+"""The map's inputs checked and read as arrays in degrees (points, paths, polygon rings,
+population cells), and the longitude wrapping that moves them by whole turns next to one
+central longitude, so that a footprint across the antimeridian is drawn in one piece (Leaflet
+draws a longitude of 181 deg east of 179 deg, and one of -179 deg half a world away)."""
 
 import numpy as np
 import shapely
@@ -33,7 +33,8 @@ def polygon_rings(geometry, field: str) -> list[list[np.ndarray]]:
             raise ValueError(f"{field} is an empty {geometry.geom_type}")
         parts = getattr(geometry, "geoms", [geometry])
         return [
-            [np.asarray(p.exterior.coords)] + [np.asarray(r.coords) for r in p.interiors]
+            [np.asarray(p.exterior.coords)[:, :2]]
+            + [np.asarray(r.coords)[:, :2] for r in p.interiors]
             for p in parts
         ]
     if isinstance(geometry, shapely.Geometry):
