@@ -62,7 +62,8 @@ def _figures(out_dir: pathlib.Path, area, run, population) -> list[pathlib.Path]
     site = (run.site.latitude, run.site.longitude)
     track = np.stack([[site[0], *nominal["latitude"]], [site[1], *nominal["longitude"]]], axis=1)
     page = footprint_map(
-        impacts=(np.concatenate(impacts), np.asarray(labels)),
+        impacts=np.concatenate(impacts),
+        impact_labels=np.asarray(labels),
         contours=contours,
         safety_area=area.geodetic,
         trajectory=track,

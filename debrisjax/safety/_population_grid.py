@@ -107,8 +107,10 @@ class PopulationGrid:
         return np.where(index >= 0, self.density[np.clip(index, 0, None)], 0.0)
 
     def cell_polygons(self) -> list[tuple]:
-        """[(cell polygon in lon/lat deg, density people/m^2)] of the cells, for maps."""
-        return [(cell, float(rho)) for cell, rho in zip(self.cells, self.density, strict=True)]
+        """[(cell polygon in lon/lat deg, density people/km^2)] of the cells, for maps."""
+        return [
+            (cell, float(rho) * 1e6) for cell, rho in zip(self.cells, self.density, strict=True)
+        ]
 
 
 def _named(latitude, longitude, density):
