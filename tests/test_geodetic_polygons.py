@@ -1,0 +1,126 @@
+"""Local polygons as RFC 7946 geodetic polygons across the antimeridian and around the poles
+(valid, closed, wound per RFC 7946 3.1.6, in range; geodesic area = local area to 0.1 %: the
+azimuthal equidistant plane's distortion is (s/R)^2 / 6), and geodesic areas against the closed
+form of a latitude-longitude box on the ellipsoid."""
+
+import math
+
+import numpy as np
+import pyproj
+import pytest
+import shapely
+from shapely.geometry import MultiPolygon, Point, Polygon
+
+from debrisjax import footprint
+
+GEOD = pyproj.Geod(ellps="WGS84")
+A, F = 6378137.0, 1 / 298.257223563
+
+
+def _disc(x, y, radius, hole=None):
+    disc = Point(x, y).buffer(radius, 64)
+    return disc if hole is None else disc.difference(Point(*hole[:2]).buffer(hole[2], 64))
+
+
+CASES = {
+    "antimeridian": (footprint.LaunchSite(10.0, 179.9, 90.0), _disc(20e3, 5e3, 40e3)),
+    "antimeridian with hole": (
+        footprint.LaunchSite(0.0, 179.95, 0.0),
+        _disc(0.0, 0.0, 40e3, (0.0, 0.0, 20e3)),
+    ),
+    "north pole": (footprint.LaunchSite(89.5, 30.0, 10.0), _disc(10e3, 0.0, 100e3)),
+    "south pole with hole": (
+        footprint.LaunchSite(-89.5, 30.0, 10.0),
+        _disc(10e3, 0.0, 100e3, (10e3, 60e3, 20e3)),
+    ),
+    "70 S": (footprint.LaunchSite(-70.0, -60.0, 200.0), _disc(50e3, -10e3, 30e3)),
+}
+
+
+def _check_rfc7946(geometry):
+    assert geometry.is_valid, shapely.is_valid_reason(geometry)
+    parts = geometry.geoms if isinstance(geometry, MultiPolygon) else [geometry]
+    for part in parts:
+        assert shapely.is_ccw(part.exterior)
+        assert not any(shapely.is_ccw(hole) for hole in part.interiors)
+        for ring in [part.exterior, *part.interiors]:
+            xy = np.asarray(ring.coords)
+            np.testing.assert_array_equal(xy[0], xy[-1])
+            assert np.all(np.abs(xy[:, 0]) <= 180.0) and np.all(np.abs(xy[:, 1]) <= 90.0)
+    return parts
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_geodetic_polygon_is_valid_rfc7946_with_the_local_area(name):
+    site, local = CASES[name]
+    geometry = footprint.to_geodetic_geometry(site, local)
+    parts = _check_rfc7946(geometry)
+    # a hole crossing the antimeridian is cut with its exterior: two C-shaped parts, no hole
+    assert sum(len(p.interiors) for p in parts) == (name == "south pole with hole")
+    assert footprint.geodesic_area(geometry) == pytest.approx(local.area, rel=1e-3)
+    if name.startswith("antimeridian"):  # one part on each side, none crossing
+        assert len(parts) == 2
+        assert sorted(p.bounds[0] for p in parts)[0] == -180.0
+        assert sorted(p.bounds[2] for p in parts)[1] == 180.0
+        assert all(p.bounds[2] - p.bounds[0] < 1.0 for p in parts)
+    elif name.endswith("pole") or "pole " in name:  # one part closed along the pole
+        pole = 90.0 if site.latitude > 0 else -90.0
+        assert len(parts) == 1 and pole in parts[0].bounds[1::2]
+        assert parts[0].bounds[::2] == (-180.0, 180.0)
+    else:
+        assert len(parts) == 1 and np.all(np.abs(np.asarray(parts[0].exterior.coords)) < 180)
+
+
+@pytest.mark.parametrize("max_segment", [500.0, 2000.0])
+def test_edges_are_densified_to_max_segment(max_segment):
+    site, local = CASES["70 S"]
+    geometry = footprint.to_geodetic_geometry(site, local, max_segment=max_segment)
+    ring = np.asarray(geometry.exterior.coords)
+    lengths = GEOD.line_lengths(ring[:, 0], ring[:, 1])
+    assert max(lengths) <= 1.001 * max_segment
+    assert len(lengths) >= local.exterior.length / max_segment
+
+
+def test_bad_geometry_and_segment_are_refused():
+    site, local = CASES["70 S"]
+    with pytest.raises(ValueError, match="geometry_local is a Point"):
+        footprint.to_geodetic_geometry(site, Point(0, 0))
+    with pytest.raises(ValueError, match="max_segment"):
+        footprint.to_geodetic_geometry(site, local, max_segment=0.0)
+    with pytest.raises(ValueError, match="geometry_lonlat is a LineString"):
+        footprint.geodesic_area(shapely.LineString([(0, 0), (1, 1)]))
+
+
+def _box_area(lat1, lat2, lon1, lon2):
+    """Closed form: area between two parallels and two meridians on the WGS84 ellipsoid,
+    (dlon / 2) b^2 [q(lat2) - q(lat1)], q the authalic integral sin/(1 - e^2 sin^2) + atanh(e sin)/e.
+    """
+    e = math.sqrt(F * (2 - F))
+    b = A * (1 - F)
+
+    def q(lat):
+        s = math.sin(math.radians(lat))
+        return s / (1 - e**2 * s**2) + math.atanh(e * s) / e
+
+    return 0.5 * math.radians(lon2 - lon1) * b**2 * (q(lat2) - q(lat1))
+
+
+def _box(lat1, lat2, lon1, lon2, step=0.005):
+    """A lat/lon box, counterclockwise, its parallels densified (geodesic edges hug them)."""
+    lons = np.arange(lon1, lon2 + step / 2, step)
+    south = [(lon, lat1) for lon in lons]
+    north = [(lon, lat2) for lon in lons[::-1]]
+    return Polygon(south + north)
+
+
+def test_geodesic_area_of_a_lat_lon_box_matches_the_closed_form():
+    assert footprint.geodesic_area(_box(10.0, 12.0, 30.0, 33.0)) == pytest.approx(
+        _box_area(10.0, 12.0, 30.0, 33.0), rel=1e-7
+    )
+    outer, inner = _box(-40.0, -38.0, 0.0, 4.0), _box(-39.5, -38.5, 1.0, 2.0)
+    holed = Polygon(outer.exterior, [inner.exterior.coords[::-1]])
+    expected = _box_area(-40.0, -38.0, 0.0, 4.0) - _box_area(-39.5, -38.5, 1.0, 2.0)
+    assert footprint.geodesic_area(holed) == pytest.approx(expected, rel=1e-7)
+    assert footprint.geodesic_area(MultiPolygon([outer, inner])) == pytest.approx(
+        _box_area(-40.0, -38.0, 0.0, 4.0) + _box_area(-39.5, -38.5, 1.0, 2.0), rel=1e-7
+    )
