@@ -93,8 +93,7 @@ def test_bad_geometry_and_segment_are_refused():
 
 def _box_area(lat1, lat2, lon1, lon2):
     """Closed form: area between two parallels and two meridians on the WGS84 ellipsoid,
-    (dlon / 2) b^2 [q(lat2) - q(lat1)], q the authalic integral sin/(1 - e^2 sin^2) + atanh(e sin)/e.
-    """
+    (dlon / 2) b^2 [q(lat2) - q(lat1)], q(lat) = sin / (1 - e^2 sin^2) + atanh(e sin) / e."""
     e = math.sqrt(F * (2 - F))
     b = A * (1 - F)
 
