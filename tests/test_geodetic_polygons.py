@@ -1,9 +1,12 @@
 """Local polygons as RFC 7946 geodetic polygons across the antimeridian and around the poles
 (valid, closed, wound per RFC 7946 3.1.6, in range; geodesic area = local area to 0.1 %: the
 azimuthal equidistant plane's distortion is (s/R)^2 / 6), and geodesic areas against the closed
-form of a latitude-longitude box on the ellipsoid."""
+form of a latitude-longitude box on the ellipsoid; the polygons written as GeoJSON (round trip
+through shapely.geometry.shape) and KML (outer and inner boundaries, MultiGeometry)."""
 
+import json
 import math
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pyproj
@@ -12,7 +15,9 @@ import shapely
 from shapely.geometry import MultiPolygon, Point, Polygon
 
 from debrisjax import footprint
+from debrisjax import io as dio
 
+KML = "{http://www.opengis.net/kml/2.2}"
 GEOD = pyproj.Geod(ellps="WGS84")
 A, F = 6378137.0, 1 / 298.257223563
 
@@ -123,3 +128,57 @@ def test_geodesic_area_of_a_lat_lon_box_matches_the_closed_form():
     assert footprint.geodesic_area(MultiPolygon([outer, inner])) == pytest.approx(
         _box_area(-40.0, -38.0, 0.0, 4.0) + _box_area(-39.5, -38.5, 1.0, 2.0), rel=1e-7
     )
+
+
+def _lonlat_features(tmp_path):
+    """The antimeridian, north-pole and holed south-pole polygons written by io.write_geojson."""
+    site = footprint.LaunchSite(0.0, 0.0, 0.0)
+    polygons = [
+        (name, footprint.to_geodetic_geometry(*CASES[name]), {"kind": "safety_area", "k": i})
+        for i, name in enumerate(["antimeridian", "north pole", "south pole with hole"])
+    ]
+    path = dio.write_geojson(tmp_path / "areas.geojson", site, polygons=polygons)
+    return polygons, json.loads(path.read_text())["features"]
+
+
+def test_geojson_polygons_round_trip_through_shapely_valid_per_rfc7946(tmp_path):
+    polygons, features = _lonlat_features(tmp_path)
+    assert [f["geometry"]["type"] for f in features] == ["MultiPolygon", "Polygon", "Polygon"]
+    for (name, geometry, properties), feature in zip(polygons, features, strict=True):
+        assert feature["properties"] == {"name": name, **properties}
+        shape = shapely.geometry.shape(feature["geometry"])
+        _check_rfc7946(shape)
+        assert shape.hausdorff_distance(geometry) < 1e-8  # coordinates rounded to 1e-9 deg
+        assert footprint.geodesic_area(shape) == pytest.approx(
+            footprint.geodesic_area(geometry), rel=1e-9
+        )
+
+
+def test_kml_polygons_have_outer_and_inner_boundaries(tmp_path):
+    site, local = CASES["south pole with hole"]
+    polygons = [
+        ("cut", footprint.to_geodetic_geometry(*CASES["antimeridian"]), {}),
+        ("holed", footprint.to_geodetic_geometry(site, local), {"area_km2": 1.0}),
+    ]
+    path = dio.write_kml(tmp_path / "areas.kml", site, polygons=polygons)
+    placemarks = ET.parse(path).getroot().findall(f"{KML}Document/{KML}Placemark")
+    cut, holed = placemarks
+    assert len(cut.findall(f"{KML}MultiGeometry/{KML}Polygon/{KML}outerBoundaryIs")) == 2
+    assert len(holed.findall(f"{KML}Polygon/{KML}outerBoundaryIs/{KML}LinearRing")) == 1
+    inner = holed.findall(f"{KML}Polygon/{KML}innerBoundaryIs/{KML}LinearRing/{KML}coordinates")
+    ring = [tuple(map(float, p.split(",")[:2])) for p in inner[0].text.split()]
+    assert len(inner) == 1 and not shapely.is_ccw(shapely.LinearRing(ring))
+    assert holed.find(f"{KML}ExtendedData/{KML}Data[@name='area_km2']/{KML}value").text == "1.0"
+
+
+def test_writers_refuse_malformed_polygons(tmp_path):
+    site = footprint.LaunchSite(0.0, 0.0, 0.0)
+    for polygons, match in [
+        ([("a", Point(0, 0), {})], r"polygons\[0\] \('a'\) geometry is a Point"),
+        ([("b", Point(200, 0).buffer(1.0), {})], r"polygons\[0\] \('b'\) has bounds"),
+        ([("c", Point(0, 0).buffer(1.0))], r"polygons\[0\] = .* must be \(name, geometry"),
+    ]:
+        with pytest.raises(dio.ConfigError, match=match):
+            dio.to_geojson(site, polygons=polygons)
+        with pytest.raises(dio.ConfigError, match=match):
+            dio.to_kml(site, polygons=polygons)
