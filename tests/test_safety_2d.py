@@ -148,3 +148,34 @@ def test_release_keys_are_set_per_sample(vacuum):
                                 np.cos(np.radians(45)) * np.sin(np.radians(azimuth)),
                                 -np.sin(np.radians(45))])  # fmt: skip
     assert np.allclose(v - nominal, 10.0 * direction, atol=1e-9)
+
+
+def test_result_files(vacuum, tmp_path):
+    import json
+
+    import shapely.geometry
+
+    from debrisjax.footprint import geodesic_area
+    from debrisjax.io import write_safety_2d_results
+
+    grid = PopulationGrid.regular([5.2, 5.2, 5.25], [-52.7, -52.65, -52.7], [1e-4, 2e-4, 0.0])
+    config = _config([Breakup(Maxwell(20.0)), Breakup(Fixed(30.0))], grid, samples=60)
+    run = run_sixdof_safety_area(config)
+    area = safety_area_2d(config, run)
+    paths = write_safety_2d_results(tmp_path, area, run, expected_casualties_2d(config, run), grid)
+    names = sorted(p.name for p in paths)
+    assert names == sorted(
+        ["safety_area.json", "safety_area.geojson", "safety_area.kml", "impacts.csv",
+         "casualties.json", "envelope.png", "safety_area.html"]
+    )  # fmt: skip
+    collection = json.loads((tmp_path / "safety_area.geojson").read_text())
+    (feature,) = collection["features"]
+    polygon = shapely.geometry.shape(feature["geometry"])
+    assert polygon.is_valid
+    km2 = area.summary["overall"]["safety_area_km2"]
+    assert feature["properties"]["area_km2"] == km2
+    assert geodesic_area(polygon) / 1e6 == pytest.approx(km2, rel=1e-9)
+    assert "<Polygon>" in (tmp_path / "safety_area.kml").read_text()
+    assert json.loads((tmp_path / "safety_area.json").read_text())["model"] == "sixdof"
+    lines = (tmp_path / "impacts.csv").read_text().splitlines()
+    assert len(lines) == 1 + 2 * 2 * 60 and "impact_x" in lines[0]
