@@ -35,6 +35,10 @@ def plot_safety_area_2d(area, run) -> Figure:
         for k, ring in enumerate(_rings(area.local)):
             label = "safety area (union)" if k == 0 else None
             ax.fill(*ring.T / 1e3, color="C0", alpha=0.15, label=label)
+    for f, time in enumerate(run.failure_times):
+        ax.plot(
+            [], [], color="0.3", linestyle=styles[f % 4], lw=1.0, label=f"failure t = {time:g} s"
+        )
     x = np.asarray(run.nominal["x"]) / 1e3
     ax.plot(x, np.zeros_like(x), "k^", label="release points (failure times)")
     ax.set_xlabel("downrange x [km]")
