@@ -1,0 +1,76 @@
+"""6-DOF safety-area configs: the tables they add and the refusals (every error names its key)."""
+
+import copy
+import pathlib
+import tomllib
+
+import pytest
+
+from debrisjax.io import ConfigError, safety_config_from_dict
+
+EXAMPLES = pathlib.Path(__file__).parent.parent / "debrisjax" / "examples"
+EXAMPLE = tomllib.loads((EXAMPLES / "safety_area_2d.toml").read_text())
+PLANAR = tomllib.loads((EXAMPLES / "safety_area.toml").read_text())
+
+
+def _load(data):
+    return safety_config_from_dict(copy.deepcopy(data), EXAMPLES)
+
+
+@pytest.mark.parametrize("table", ["site", "earth", "dispersion"])
+def test_planar_configs_refuse_sixdof_tables(table):
+    with pytest.raises(ConfigError, match=rf"^{table}: \[{table}\] is read by 6-DOF safety"):
+        _load({**PLANAR, table: EXAMPLE.get(table, {})})
+
+
+def test_sixdof_config_needs_the_site():
+    data = {k: v for k, v in EXAMPLE.items() if k != "site"}
+    with pytest.raises(ConfigError, match="site is missing: a 6-DOF safety config needs"):
+        _load(data)
+
+
+@pytest.mark.parametrize(
+    ("site", "message"),
+    [
+        ({"latitude": "5 deg", "longitude": "-52 deg"}, "azimuth"),
+        ({"latitude": "95 deg", "longitude": "0 deg", "azimuth": "0 deg"}, "site.latitude"),
+        ({"latitude": "5 deg", "longitude": "0 deg", "azimuth": "1 m"}, "site.azimuth"),
+    ],
+)
+def test_site_errors_name_the_key(site, message):
+    with pytest.raises(ConfigError, match=message):
+        _load({**EXAMPLE, "site": site})
+
+
+def test_a_key_in_both_dispersions_is_refused():
+    data = copy.deepcopy(EXAMPLE)
+    data["fragment"][0]["dispersion"]["wind.rotation"] = {"dist": "normal", "std": 0.1}
+    with pytest.raises(ConfigError, match=r'fragment\[0\]\.dispersion\."wind\.rotation": also in'):
+        _load(data)
+
+
+def test_planar_population_is_a_strip_sixdof_a_grid():
+    with pytest.raises(ConfigError, match="population.grid"):
+        _load({**PLANAR, "population": {"grid": "population_grid.csv"}})
+    with pytest.raises(ConfigError, match="population.strip"):
+        _load({**EXAMPLE, "population": {"strip": "population_strip.csv"}})
+
+
+def test_cli_runs_the_2d_example(tmp_path, capsys):
+    import json
+
+    from debrisjax.cli import main
+
+    code = main(
+        ["safety-area", str(EXAMPLES / "safety_area_2d.toml"), "--samples", "6",
+         "--out", str(tmp_path)]
+    )  # fmt: skip
+    out = capsys.readouterr().out
+    assert code in (0, 1) and "safety area:" in out
+    for name in ("safety_area.json", "safety_area.geojson", "safety_area.kml", "impacts.csv",
+                 "casualties.json", "envelope.png", "safety_area.html"):  # fmt: skip
+        assert (tmp_path / name).is_file(), name
+    summary = json.loads((tmp_path / "safety_area.json").read_text())
+    assert summary["model"] == "sixdof" and len(summary["failure_times"]) == 3
+    casualties = json.loads((tmp_path / "casualties.json").read_text())
+    assert casualties["population"].endswith("population_grid.csv")
