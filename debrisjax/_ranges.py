@@ -119,6 +119,8 @@ RANGES: Mapping[str, Range] = {
     "initial.heading": Range(-1e3, 1e3, True, True, "rad", 0.0),
     "initial.quaternion": Range(-1e3, 1e3, True, True, "", 0.0),
     "wind.direction_from": Range(-1e3, 1e3, True, True, "rad", 0.0),
+    "wind.speed_factor": _non_negative(high=10.0, safe=1.0),
+    "wind.rotation": Range(-1e3, 1e3, True, True, "rad", 0.0),
 }
 """Key path -> valid range. Keys are the config's (`site.altitude`, `initial.heading`,
 `initial.quaternion` and `wind.direction_from` are read by 6-DOF configs only, never traced;

@@ -143,18 +143,21 @@ def test_dask_workers_give_identical_results(config, reference, tmp_path):
     _assert_identical(_columns(tmp_path / "one"), reference[2])
 
 
-def _kill_and_resume(config, out: pathlib.Path, reference_columns, cycles: int, seed: int):
+def kill_and_resume(
+    config, out: pathlib.Path, reference_columns, cycles: int, seed: int, samples=SAMPLES
+):
     """Run the CLI in a subprocess, SIGKILL it at a random moment after it stored a new chunk,
-    `cycles` times, then resume to the end; returns the number of kills. The CLI asks XLA for
-    one host device per core (`use_every_core`), so on a multi-core machine this also checks
-    that blocks spread over several devices equal the single-device reference bit for bit."""
+    `cycles` times, then resume to the end; returns the number of kills (chunks of `CHUNK`).
+    The CLI asks XLA for one host device per core (`use_every_core`), so on a multi-core
+    machine this also checks that blocks spread over several devices equal the single-device
+    reference bit for bit."""
     env = {
         **os.environ,
         "PYTHONPATH": str(pathlib.Path(debrisjax.__file__).parents[1]),
         "DEBRISJAX_CACHE_DIR": str(jax.config.jax_compilation_cache_dir),
     }
     command = [sys.executable, "-m", "debrisjax.cli", "footprint", str(config)]
-    command += ["--samples", str(SAMPLES), "--chunk", str(CHUNK), "--out", str(out), "--resume"]
+    command += ["--samples", str(samples), "--chunk", str(CHUNK), "--out", str(out), "--resume"]
     rng, kills = random.Random(seed), 0
     for _ in range(cycles):
         before = len(_stored_chunks(out))
@@ -172,9 +175,9 @@ def _kill_and_resume(config, out: pathlib.Path, reference_columns, cycles: int, 
     assert final.returncode == 0, final.stderr
     columns = _columns(out)
     _assert_identical(columns, reference_columns)  # every sample once, equal to the reference
-    assert sorted(c["index"] for c in _stored_chunks(out)) == list(range(SAMPLES // CHUNK))
+    assert sorted(c["index"] for c in _stored_chunks(out)) == list(range(samples // CHUNK))
     assert sorted(p.name for p in (out / "samples").iterdir()) == [
-        f"chunk-{i:06d}.parquet" for i in range(SAMPLES // CHUNK)
+        f"chunk-{i:06d}.parquet" for i in range(samples // CHUNK)
     ]
     for name in ("footprint.json", "footprint.png", "footprint.geojson", "footprint.kml"):
         assert (out / name).stat().st_size > 0
@@ -190,12 +193,12 @@ def _stored_chunks(out: pathlib.Path) -> list:
 
 @pytest.mark.slow  # 45 s; resuming corrupted and truncated runs stays in the default suite
 def test_kill_and_resume(config, reference, tmp_path):
-    assert _kill_and_resume(config, tmp_path / "run", reference[2], cycles=4, seed=1) >= 3
+    assert kill_and_resume(config, tmp_path / "run", reference[2], cycles=4, seed=1) >= 3
 
 
 @pytest.mark.slow
 def test_kill_and_resume_many_times(config, reference, tmp_path):
-    assert _kill_and_resume(config, tmp_path / "run", reference[2], cycles=15, seed=2) >= 10
+    assert kill_and_resume(config, tmp_path / "run", reference[2], cycles=15, seed=2) >= 10
 
 
 def test_failed_samples_are_recorded_and_the_run_completes(tmp_path, capsys):

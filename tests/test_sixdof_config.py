@@ -289,7 +289,7 @@ REFUSALS = [
     ({"simulation.gravity": "constant"}, "simulation.gravity", ["flat"]),
     ({"simulation.solver": "auto"}, "simulation.solver", ["name a solver"]),
     ({"simulation.rtol": 1.0}, "simulation.rtol", ["[1e-14, 0.01]"]),
-    ({"dispersion.body": {}}, "dispersion", ["planar models only"]),
+    ({"calibration.track": "t.csv"}, "calibration", ["planar models only"]),
 ]
 
 
@@ -322,7 +322,6 @@ def test_daveml_aero_from_a_file():
     "command, options",
     [
         ("analytic", []),
-        ("footprint", ["--samples", "2", "--out", "OUT"]),
         ("sweep", ["--param", "body.mass", "--values", "1,2", "--out", "OUT"]),
         ("sensitivity", ["--out", "OUT"]),
         ("render", ["--out", "OUT/fall.mp4"]),

@@ -67,9 +67,9 @@ def _run(args) -> int:
 
     if args.workers is None and args.scheduler is None:
         use_every_core()  # before JAX's first computation; Dask workers use one core each
-    from debrisjax.io import load_scenario, planar_only, run_footprint, writable_folder
+    from debrisjax.io import load_scenario, run_footprint, writable_folder
 
-    scenario = planar_only(load_scenario(args.config, calibration=args.calibration), "footprint")
+    scenario = load_scenario(args.config, calibration=args.calibration)
     writable_folder(args.out)  # fail before the simulation, not after
     summary = run_footprint(
         scenario,
@@ -115,18 +115,12 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
     Returns the paths written (none with fewer than 2 successful samples)."""
     import numpy as np
 
-    from debrisjax.footprint import (
-        LaunchSite,
-        containment_contours,
-        footprint_statistics,
-        impact_grid,
-    )
-    from debrisjax.io import atomic_write, read_samples, write_geojson, write_kml
+    from debrisjax.footprint import containment_contours, footprint_statistics, impact_grid
+    from debrisjax.io import atomic_write, write_geojson, write_kml
 
-    table = read_samples(out, columns=["impact_x", "failure"]).to_pydict()
-    ok = np.array(table["failure"]) == ""
-    x = np.asarray(table["impact_x"], dtype=float)[ok]
-    if x.size < 2 or np.ptp(x) == 0:
+    site = _launch_site(scenario)
+    x, y, failed = _impact_points(scenario, out, site)
+    if x.size < 2 or (np.ptp(x) == 0 and (y is None or np.ptp(y) == 0)):
         print(
             f"warning: {x.size} successful samples, not enough distinct impact points for "
             "footprint statistics",
@@ -134,13 +128,13 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
         )
         return []
     out = pathlib.Path(out)
-    statistics = footprint_statistics(x, seed=seed)
-    grid = impact_grid(x)
+    statistics = footprint_statistics(x, y, seed=seed)
+    grid = impact_grid(x, y)
     contours = containment_contours(grid, CONTAINMENT)
     footprint = {
         "samples_used": int(x.size),
-        "failed_excluded": int((~ok).sum()),
-        "frame": "x downrange along the launch azimuth [m] (planar model: y = 0)",
+        "failed_excluded": failed,
+        "frame": _FRAMES[scenario.model == "sixdof" and y is not None],
         **statistics.to_dict(),
         "containment_contours": [c.to_dict() for c in contours],
         "impact_grid": {
@@ -156,16 +150,59 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
     if plots:
         from debrisjax.plotting import plot_footprint
 
-        figure = plot_footprint(statistics, x, contours=contours)
+        figure = plot_footprint(statistics, x, y, contours=contours)
         figure.savefig(out / "footprint.png", dpi=150)
         paths.append(out / "footprint.png")
-    if scenario.site is not None:
-        site = LaunchSite(
-            math.degrees(scenario.site["latitude"]),
-            math.degrees(scenario.site["longitude"]),
-            math.degrees(scenario.site["azimuth"]) % 360.0,
-        )
-        kwargs = dict(statistics=statistics, contours=contours, x=x)
+    if site is not None:
+        kwargs = dict(statistics=statistics, contours=contours, x=x, y=y)
         paths.append(write_geojson(out / "footprint.geojson", site, **kwargs))
         paths.append(write_kml(out / "footprint.kml", site, name=scenario.name, **kwargs))
     return paths
+
+
+_FRAMES = {
+    False: "x downrange along the launch azimuth [m] (planar model: y = 0)",
+    True: "x downrange along site.heading, y cross-range to its left [m]: the site's azimuthal "
+    "equidistant projection of the impact latitude and longitude (a flat Earth: the ground "
+    "plane itself)",
+}
+
+
+def _launch_site(scenario):
+    """The `LaunchSite` of the scenario's [site] (degrees), or None."""
+    from debrisjax.footprint import LaunchSite
+
+    if scenario.site is None:
+        return None
+    site = scenario.site
+    azimuth = site["heading"] if "heading" in site else site["azimuth"]
+    return LaunchSite(
+        math.degrees(site["latitude"]),
+        math.degrees(site["longitude"]),
+        math.degrees(azimuth) % 360.0,
+    )
+
+
+def _impact_points(scenario, out, site):
+    """(x, y, failed count) of the stored samples that succeeded: y None for a planar run;
+    for a 6-DOF run over WGS-84, x, y of the impact latitude and longitude by
+    `geodetic_to_local` of the site; over a flat Earth, its downrange and cross-range."""
+    import numpy as np
+
+    from debrisjax.footprint import geodetic_to_local
+    from debrisjax.io import read_samples
+
+    if scenario.model != "sixdof":
+        table = read_samples(out, columns=["impact_x", "failure"]).to_pydict()
+        ok = np.array(table["failure"]) == ""
+        return np.asarray(table["impact_x"], dtype=float)[ok], None, int((~ok).sum())
+    columns = ["impact_latitude", "impact_longitude", "impact_downrange", "impact_crossrange"]
+    table = read_samples(out, columns=[*columns, "failure"]).to_pydict()
+    ok = np.array(table["failure"]) == ""
+    value = {name: np.asarray(table[name], dtype=float)[ok] for name in columns}
+    if scenario.resolved["earth"]["model"] == "flat":
+        x, y = value["impact_downrange"], -value["impact_crossrange"]
+    else:
+        latitude, longitude = (np.degrees(value[name]) for name in columns[:2])
+        x, y = geodetic_to_local(site, latitude, longitude)
+    return x, y, int((~ok).sum())

@@ -8,6 +8,7 @@ from ._density import containment_contours as containment_contours
 from ._density import impact_grid as impact_grid
 from ._geodetic import LaunchSite as LaunchSite
 from ._geodetic import geodetic_features as geodetic_features
+from ._geodetic import geodetic_to_local as geodetic_to_local
 from ._geodetic import local_to_geodetic as local_to_geodetic
 from ._geodetic import vincenty_direct as vincenty_direct
 from ._statistics import Extents as Extents

@@ -108,6 +108,27 @@ def local_to_geodetic(site: LaunchSite, x, y=None) -> tuple[np.ndarray, np.ndarr
     return latitude, longitude
 
 
+def geodetic_to_local(site: LaunchSite, latitude, longitude) -> tuple[np.ndarray, np.ndarray]:
+    """Local x, y [m] (N,) of geodetic points latitude, longitude [deg] (N,): the inverse of
+    `local_to_geodetic` (distance and azimuth of the geodesic from the site, by Karney's
+    algorithm in `pyproj.Geod`, accurate to nanometres)."""
+    import pyproj  # imported where used: the footprint statistics do not need it
+
+    latitude = _finite_vector("latitude", np.atleast_1d(latitude))
+    longitude = _finite_vector("longitude", np.atleast_1d(longitude))
+    if latitude.shape != longitude.shape:
+        raise ValueError(
+            f"latitude has shape {latitude.shape} and longitude has shape {longitude.shape}: "
+            "they must be equal"
+        )
+    geod = pyproj.Geod(a=WGS84_A, f=WGS84_F)
+    origin_lon = np.full_like(longitude, site.longitude)
+    origin_lat = np.full_like(latitude, site.latitude)
+    azimuth, _, distance = geod.inv(origin_lon, origin_lat, longitude, latitude)
+    bearing = np.radians(site.azimuth - np.asarray(azimuth))  # atan2(y, x)
+    return distance * np.cos(bearing), distance * np.sin(bearing)
+
+
 def geodetic_features(
     site: LaunchSite, statistics=None, contours=(), x=None, y=None
 ) -> list[tuple[str, str, np.ndarray, dict]]:

@@ -27,20 +27,37 @@
     [simulation]  model = "sixdof", solver, rtol, atol, max_time, output_step, max_steps;
                   gravity (flat Earth only), ground_altitude (= site.altitude)
 
-[dispersion], [calibration] and [[body]] batches are planar-only.
+    [dispersion]  as for planar configs, over the keys of `debrisjax.scenario.sixdof_parameters`
+                  (e.g. initial.velocity_east, initial.yaw, wind.speed_factor, wind.rotation)
+
+[calibration] and [[body]] batches are planar-only.
 """
 
+import dataclasses
+
 from .._config_error import ConfigError, core_errors
-from ..scenario import GRAVITY_MODELS, SixDofScenario
+from ..scenario import GRAVITY_MODELS, SIXDOF_PARAMETER_UNITS, SixDofScenario
 from ..sixdof import FlatEarth, SixDofEnvironment, WGS84Earth
+from ._dispersion import read_dispersion
 from ._schema import Reader
-from ._sections import check_altitudes, read_atmosphere
+from ._sections import check_altitudes, read_atmosphere, with_preset
 from ._sixdof_body import read_rigid_body
 from ._sixdof_sections import read_sixdof_initial, read_sixdof_site, read_wind_ned
 
-SIXDOF_TOP_KEYS = ("name", "body", "initial", "atmosphere", "wind", "simulation", "site", "earth")
+SIXDOF_TOP_KEYS = (
+    "name",
+    "body",
+    "initial",
+    "atmosphere",
+    "wind",
+    "simulation",
+    "site",
+    "earth",
+    "dispersion",
+)
 EARTH_MODELS = ("wgs84", "flat")
-_PLANAR_ONLY = {"dispersion": "[dispersion]", "calibration": "[calibration]"}
+_PLANAR_ONLY = {"calibration": "[calibration]"}
+_INERTIA_GIVEN = ("inertia", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 
 _SETTINGS = ("solver", "rtol", "atol", "max_time", "output_step", "max_steps")
@@ -78,16 +95,22 @@ def sixdof_scenario(reader: Reader, data: dict, sim: dict, default_name: str) ->
         "wind": wind_resolved,
         "simulation": sim,
     }
-    return SixDofScenario(
+    body_table = with_preset(data["body"]) if "preset" in data["body"] else data["body"]
+    scenario = SixDofScenario(
         name=name,
         body=body,
         initial=initial,
         environment=environment,
         **{key: sim[key] for key in _SETTINGS},
         resolved=resolved,
-        units=dict(reader.units),
+        units={**reader.units, **SIXDOF_PARAMETER_UNITS},
         site=site,
+        derived=frozenset() if set(_INERTIA_GIVEN) & set(body_table) else {"body.inertia"},
     )
+    if "dispersion" not in data:
+        return scenario
+    dispersion, resolved["dispersion"] = read_dispersion(scenario, data["dispersion"])
+    return dataclasses.replace(scenario, dispersion=dispersion)
 
 
 def _check_top_level(reader: Reader, data: dict) -> None:

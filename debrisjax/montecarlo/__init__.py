@@ -7,9 +7,11 @@ from ._chunk import ChunkJob as ChunkJob
 from ._chunk import output_columns as output_columns
 from ._engine import DEFAULT_LANES as DEFAULT_LANES
 from ._engine import OUTPUTS as OUTPUTS
+from ._engine import SIXDOF_OUTPUTS as SIXDOF_OUTPUTS
 from ._engine import ChunkSolver as ChunkSolver
 from ._engine import draw_samples as draw_samples
 from ._engine import expected_flight_time as expected_flight_time
+from ._engine import model_outputs as model_outputs
 from ._engine import sample_keys as sample_keys
 from ._engine import use_every_core as use_every_core
 from ._failures import failure_causes as failure_causes

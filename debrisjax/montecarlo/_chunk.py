@@ -9,7 +9,7 @@ import dataclasses
 import numpy as np
 
 from .._status import status_label
-from ._engine import OUTPUTS, ChunkSolver, draw_samples, expected_flight_time
+from ._engine import OUTPUTS, ChunkSolver, draw_samples, expected_flight_time, model_outputs
 from ._failures import failure_causes
 
 STATUS_CODE = "status_code"
@@ -18,10 +18,12 @@ _solver_cache: dict = {}
 """This process's compiled solver: {(config hash, derived keys, lanes): ChunkSolver}, one."""
 
 
-def output_columns() -> dict[str, str]:
-    """Columns a chunk adds after its inputs, in order: {name: SI unit}."""
+def output_columns(scenario=None) -> dict[str, str]:
+    """Columns a chunk of `scenario` (default: a planar one) adds after its inputs, in order:
+    {name: SI unit}."""
     out = {}
-    for column, (unit, _) in OUTPUTS.items():
+    outputs = OUTPUTS if scenario is None else model_outputs(scenario)
+    for column, (unit, _) in outputs.items():
         out[column] = unit
         if column == "status":
             out[STATUS_CODE] = ""
@@ -65,7 +67,7 @@ class ChunkJob:
 
     def solve(self, index: int, solver: ChunkSolver) -> dict[str, np.ndarray]:
         """The columns of chunk `index` in sample-id order: sample_id, every dispersed input
-        (SI), then `output_columns()`; each of shape (k,).
+        (SI), then `output_columns(scenario)`; each of shape (k,).
 
         The samples are solved in order of expected flight time, so that the fragments of one
         compiled block end at about the same time."""

@@ -14,7 +14,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from .._constants import G0
-from ..scenario import build_case, fixed_solver, simulate_case
+from ..scenario import SIXDOF_MODEL, build_case, fixed_solver, simulate_case
 
 OUTPUTS = {
     "impact_time": ("s", lambda i: i.time),
@@ -32,6 +32,29 @@ OUTPUTS = {
     "num_steps": ("", lambda i: i.num_steps),
 }
 """Output column -> (SI unit, field of `debrisjax.Impact`)."""
+SIXDOF_OUTPUTS = {
+    "impact_time": ("s", lambda i: i.time),
+    "impact_latitude": ("rad", lambda i: i.latitude),
+    "impact_longitude": ("rad", lambda i: i.longitude),
+    "impact_downrange": ("m", lambda i: i.downrange),
+    "impact_crossrange": ("m", lambda i: i.crossrange),
+    "impact_speed": ("m/s", lambda i: i.speed),
+    "impact_airspeed": ("m/s", lambda i: i.airspeed),
+    "impact_kinetic_energy": ("J", lambda i: i.kinetic_energy),
+    "impact_rotational_energy": ("J", lambda i: i.rotational_energy),
+    "status": ("", lambda i: i.status),
+    "validity": ("", lambda i: i.invalid_input),
+    "num_steps": ("", lambda i: i.num_steps),
+}
+"""Output column -> (SI unit, field of `debrisjax.sixdof.SixDofImpact`) of 6-DOF runs:
+geodetic latitude and longitude of the impact, the simulator's tangent-plane downrange and
+cross-range (positive to the right of the heading) from the release point."""
+
+
+def model_outputs(scenario) -> dict:
+    """The output columns of `scenario`'s model: `SIXDOF_OUTPUTS` or `OUTPUTS`."""
+    return SIXDOF_OUTPUTS if scenario.model == SIXDOF_MODEL else OUTPUTS
+
 
 DEFAULT_LANES = 256
 """Fragments per compiled vmapped solve."""
@@ -75,6 +98,8 @@ def expected_flight_time(scenario, values: dict[str, np.ndarray]) -> np.ndarray:
 
     Climb V sin(gamma) / g, then a fall at the terminal speed at mid-height, with the drag
     coefficient averaged over the full circle of angle of attack (a tumbling body)."""
+    if scenario.model == SIXDOF_MODEL:
+        return _sixdof_flight_time(scenario, values)
     count = len(next(iter(values.values()))) if values else 1
     p = scenario.parameters()
     g = lambda key: np.broadcast_to(np.asarray(values.get(key, p[key]), float), (count,))  # noqa: E731
@@ -98,6 +123,24 @@ def expected_flight_time(scenario, values: dict[str, np.ndarray]) -> np.ndarray:
     return climb + height / np.maximum(terminal, 1e-3)
 
 
+def _sixdof_flight_time(scenario, values: dict[str, np.ndarray]) -> np.ndarray:
+    """`expected_flight_time` of a 6-DOF scenario: the climb at the release's vertical speed,
+    then the fall at the terminal speed at mid-height, with the body's C_D (1 if the aero
+    model has no constant C_D)."""
+    count = len(next(iter(values.values()))) if values else 1
+    p = scenario.parameters()
+    g = lambda key: np.broadcast_to(np.asarray(values.get(key, p[key]), float), (count,))  # noqa: E731
+    c_d = g("body.aero.CD") if "body.aero.CD" in p else np.ones(count)
+    up = np.maximum(-g("initial.velocity_down"), 0.0)
+    ground = scenario.environment.ground_altitude
+    height = np.maximum(g("initial.altitude") + 0.5 * up**2 / G0 - ground, 1.0)
+    rho = np.asarray(scenario.environment.atmosphere.density(ground + 0.5 * height))
+    with np.errstate(invalid="ignore"):  # a non-physical draw (mass < 0) gets NaN
+        drag = np.maximum(rho * g("body.reference_area") * np.abs(c_d), 1e-12)
+        terminal = np.sqrt(2.0 * g("body.mass") * G0 / drag)
+    return up / G0 + height / np.maximum(terminal, 1e-3)
+
+
 class ChunkSolver:
     """Solves batches of samples of one scenario in compiled blocks of `lanes` fragments.
 
@@ -106,8 +149,9 @@ class ChunkSolver:
     persistent cache) and reused for every later call. Blocks are dealt round-robin to the
     host `devices` (default: every local device; see `use_every_core`) and run concurrently;
     every block is the same program of width `lanes`, so the results do not depend on the
-    number of devices. `outputs` ({column: (unit, field of the `Impact`)}, default `OUTPUTS`)
-    chooses the columns."""
+    number of devices. `outputs` ({column: (unit, field of the `Impact`)}, default
+    `model_outputs(scenario)`) chooses the columns. Works for a `Scenario` and a
+    `SixDofScenario`."""
 
     def __init__(
         self,
@@ -115,13 +159,13 @@ class ChunkSolver:
         names: tuple[str, ...],
         lanes: int = DEFAULT_LANES,
         devices=None,
-        outputs: dict = OUTPUTS,
+        outputs: dict | None = None,
     ):
         if lanes < 1:
             raise ValueError(f"lanes = {lanes!r}: must be an integer >= 1")
         self.scenario, self.names, self.lanes = scenario, tuple(names), int(lanes)
         self.devices = tuple(jax.local_devices() if devices is None else devices)
-        self.outputs = dict(outputs)
+        self.outputs = dict(model_outputs(scenario) if outputs is None else outputs)
         solver = fixed_solver(scenario)
 
         def one(values):

@@ -38,7 +38,7 @@ def solve_chunks(
     job = ChunkJob(scenario, seed, samples, chunk, lanes, identity["config_hash"])
     pending = sink.pending(job.count)
     names = scenario.dispersion.names
-    units = {**{name: scenario.units.get(name, "") for name in names}, **output_columns()}
+    units = {**{name: scenario.units.get(name, "") for name in names}, **output_columns(scenario)}
     computed = sum(len(job.ids(index)) for index in pending)
     start = time.perf_counter()
     with tqdm(

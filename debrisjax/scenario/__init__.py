@@ -23,3 +23,7 @@ from ._scenario import Scenario as Scenario
 from ._scenario import build_model as build_model
 from ._sixdof import SIXDOF_MODEL as SIXDOF_MODEL
 from ._sixdof import SixDofScenario as SixDofScenario
+from ._sixdof_parameters import SIXDOF_PARAMETER_UNITS as SIXDOF_PARAMETER_UNITS
+from ._sixdof_parameters import SixDofCase as SixDofCase
+from ._sixdof_parameters import build_sixdof_case as build_sixdof_case
+from ._sixdof_parameters import sixdof_parameters as sixdof_parameters

@@ -29,6 +29,8 @@ from .._config_error import ConfigError, suggestion
 from .._ranges import check
 from .._solver_choice import choose_solver
 from ._keys import AERO_CLASSES, AERO_KEYS, INITIAL_KEYS, build_atmosphere
+from ._sixdof import SIXDOF_MODEL
+from ._sixdof_parameters import build_sixdof_case, sixdof_parameters
 
 _BODY_KEYS = ("mass", "length", "radius", "reference_area", "inertia", "cp_cm_distance")
 """The continuous [body] keys, in the order `Body` checks them."""
@@ -44,7 +46,10 @@ class Case(eqx.Module):
 
 def parameters(scenario) -> dict[str, float]:
     """Every continuous parameter of `scenario` as {config key path: SI value}, in a fixed order
-    (body, body.aero, initial, atmosphere, wind, ground altitude). Units: `scenario.units`."""
+    (body, body.aero, initial, atmosphere, wind, ground altitude). Units: `scenario.units`.
+    A `SixDofScenario`'s are `sixdof_parameters`."""
+    if scenario.model == SIXDOF_MODEL:
+        return sixdof_parameters(scenario)
     r = scenario.resolved
     body, aero = r["body"], r["body"]["aero"]
     out = {f"body.{key}": body[key] for key in _BODY_KEYS}
@@ -76,7 +81,10 @@ def check_parameter_keys(scenario, keys, where: str) -> None:
 def build_case(scenario, values: Mapping[str, object] | None = None) -> Case:
     """The `Case` of `scenario` with `values` ({key path: SI value}, any subset of
     `parameters(scenario)`) in place of the config's. Traceable: values may be JAX arrays or
-    tracers, and non-physical values are reported by the solver (status "non_physical")."""
+    tracers, and non-physical values are reported by the solver (status "non_physical"). A
+    `SixDofScenario` gives a `SixDofCase` (`build_sixdof_case`)."""
+    if scenario.model == SIXDOF_MODEL:
+        return build_sixdof_case(scenario, values)
     values = dict(values or {})
     check_parameter_keys(scenario, values, "parameters")
     p = {**parameters(scenario), **values}
@@ -154,5 +162,17 @@ def simulate_case(scenario, case: Case, *, saveat=None, solver=None, **overrides
     `saveat` defaults to `None` (impact summary only); `solver` to `fixed_solver(scenario)`;
     `overrides` replace other keywords of `simulate` (e.g. `adjoint`). Traceable and vmappable
     over `case`."""
+    if scenario.model == SIXDOF_MODEL:
+        return _simulate_sixdof_case(scenario, case, saveat=saveat, solver=solver, **overrides)
     kwargs = {**simulate_keywords(scenario, saveat=saveat, solver=solver), **overrides}
     return simulate(case.body, case.initial, case.environment, **kwargs)
+
+
+def _simulate_sixdof_case(scenario, case, *, saveat=None, solver=None, **overrides):
+    """`simulate_sixdof` of a `SixDofCase` with the scenario's settings."""
+    from ..sixdof import simulate_sixdof
+
+    kwargs = {**scenario.simulate_keywords(), "saveat": saveat, **overrides}
+    if solver is not None:
+        kwargs["solver"] = solver
+    return simulate_sixdof(case.body, case.initial, case.environment, **kwargs)

@@ -5,6 +5,7 @@ import dataclasses
 import typing
 
 from .._config_error import core_errors
+from ..distributions import Dispersion, no_dispersion
 
 if typing.TYPE_CHECKING:  # the 6-DOF core is imported on first use: planar runs start faster
     from ..sixdof import RigidBody, SixDofEnvironment, SixDofFlight, SixDofInitial
@@ -40,6 +41,17 @@ class SixDofScenario:
     model: str = SIXDOF_MODEL
     batch_index: None = None
     """Always `None`: a 6-DOF config holds one body (as `Scenario.batch_index`)."""
+    dispersion: Dispersion = dataclasses.field(default_factory=no_dispersion)
+    """Distributions of uncertain parameters ([dispersion]); empty when not given."""
+    derived: frozenset = frozenset()
+    """Key paths the config computed from others: body.inertia when no inertia was given (it
+    then scales with a new mass in `build_case`)."""
+
+    def parameters(self) -> dict[str, float]:
+        """Every continuous parameter as {key path: SI value} (`sixdof_parameters`)."""
+        from ._sixdof_parameters import sixdof_parameters
+
+        return sixdof_parameters(self)
 
     def simulate_keywords(self) -> dict:
         """The keywords of `simulate_sixdof` that [simulation] sets, the trajectory sampled
