@@ -201,6 +201,46 @@ def test_geometry_across_the_antimeridian_is_drawn_in_one_piece(
     assert height > 200  # the view fits the geometry, not the whole world
 
 
+def _polar_caps() -> list:
+    """(footprint_map keywords, layer) of the cap north of 80 deg: as
+    footprint.to_geodetic_geometry closes it (along 80 deg from -180 to 180, back along the
+    pole), and as an (M, 2) lat/lon ring along 80 deg that crosses the antimeridian."""
+    longitude = np.linspace(-180.0, 180.0, 73)
+    closed = np.concatenate(
+        [np.column_stack([longitude, np.full(73, 80.0)]), [[180, 90], [-180, 90]]]
+    )
+    ring = np.column_stack([np.full(73, 80.0), (longitude + 360.0) % 360.0 - 180.0])
+    return [
+        (dict(safety_area=shapely.Polygon(closed)), "Safety area"),
+        (dict(ellipses=[("cap", ring)]), "Sigma ellipses"),
+    ]
+
+
+@pytest.mark.parametrize("keywords, layer", _polar_caps())
+def test_a_cap_around_the_pole_is_drawn_as_a_band_across_the_world(
+    browser, tmp_path, keywords, layer
+):
+    """Web Mercator draws the cap as a band from 80 deg to the top of the world (85.05 deg):
+    its outline's top and bottom rows and its left and right columns are lines along the
+    whole of the outline's box."""
+    fmap = footprint_map(**keywords, tiles=False)
+    page = Page(browser, save_map(fmap, tmp_path / "pole.html").read_text())
+    assert page.errors == [] and page.requests == []
+    full = page.screenshot()
+    page.toggle(layer)
+    outline = (np.abs(full - page.screenshot()).max(axis=-1) > 16) & (full >= 0).all(axis=-1)
+    rows, columns = np.nonzero(outline)
+    box = outline[rows.min() : rows.max() + 1, columns.min() : columns.max() + 1]
+    assert box.shape[1] > 400 and box.shape[0] > 20
+    for edge in (
+        box[:3].any(axis=0),
+        box[-3:].any(axis=0),
+        box[:, :3].any(axis=1),
+        box[:, -3:].any(axis=1),
+    ):
+        assert edge.mean() > 0.95
+
+
 def test_the_page_links_no_asset():
     html = footprint_map(site=(0.0, 0.0)).get_root().render()
     assert "<script src=" not in html and "<link rel=" not in html

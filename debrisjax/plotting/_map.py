@@ -17,6 +17,7 @@ from ._map_geometry import (
     population_cells,
     wrap_path,
     wrap_points,
+    wrap_ring,
 )
 from ._map_page import Legend, OfflineMap
 
@@ -142,16 +143,13 @@ class _Layer:
 
     def wrapped(self, center: float) -> "_Layer":
         """This layer with its longitudes moved next to `center` (points one by one, the
-        path and each ring as a whole)."""
+        path and each ring as a whole: `wrap_points`, `wrap_path`, `wrap_ring`)."""
 
         def moved(latlon, wrap):
             return None if latlon is None else np.column_stack([latlon[:, 0], wrap(latlon[:, 1])])
 
-        def ring(lonlat):
-            return np.column_stack([wrap_path(lonlat[:, 0], center), lonlat[:, 1]])
-
         polygons = tuple(
-            (label, [[ring(r) for r in part] for part in parts], fill)
+            (label, [[wrap_ring(r, center) for r in part] for part in parts], fill)
             for label, parts, fill in self.polygons
         )
         return dataclasses.replace(

@@ -60,11 +60,30 @@ def wrap_points(longitudes, center: float) -> np.ndarray:
 
 
 def wrap_path(longitudes, center: float) -> np.ndarray:
-    """A path's or ring's longitudes [deg] made continuous (no step over 180 deg between
+    """A path's longitudes [deg] made continuous (no step over 180 deg between
     neighbours), then moved by one whole number of turns so that their mean is within 180
     deg of `center`."""
     continuous = np.unwrap(np.asarray(longitudes, dtype=float), period=360.0)
     return continuous - 360.0 * np.round((continuous.mean() - center) / 360.0)
+
+
+def wrap_ring(ring: np.ndarray, center: float) -> np.ndarray:
+    """A closed (n, 2) lon/lat [deg] ring made continuous like `wrap_path`, except along the
+    pole (an edge between two vertices at latitude +-90 keeps its longitude step, as a ring
+    that `footprint.to_geodetic_geometry` closes along the pole has one of 360 deg); a ring
+    that goes once round a pole without such an edge is closed along that pole. The ring is
+    then moved by whole turns so that its mean longitude is within 180 deg of `center`."""
+    longitude, latitude = ring[:, 0], ring[:, 1]
+    step = np.diff(longitude)
+    along_pole = (np.abs(latitude[:-1]) == 90.0) & (np.abs(latitude[1:]) == 90.0)
+    step = np.where(along_pole, step, (step + 180.0) % 360.0 - 180.0)
+    longitude = longitude[0] + np.concatenate([[0.0], np.cumsum(step)])
+    if abs(longitude[-1] - longitude[0]) > 180.0:
+        pole = np.copysign(90.0, latitude.mean())
+        longitude = np.concatenate([longitude, [longitude[-1], longitude[0], longitude[0]]])
+        latitude = np.concatenate([latitude, [pole, pole, latitude[0]]])
+    longitude = longitude - 360.0 * np.round((longitude.mean() - center) / 360.0)
+    return np.column_stack([longitude, latitude])
 
 
 def population_cells(population) -> list[tuple[list[list[np.ndarray]], float]]:
