@@ -23,7 +23,6 @@ from debrisjax.safety import (
     run_sixdof_safety_area,
     safety_area_2d,
 )
-from debrisjax.safety._geometry_2d import geodetic_to_local
 
 
 class VacuumSolver:
@@ -72,14 +71,6 @@ def _config(breakups, population=None, samples=400):
 @pytest.fixture
 def vacuum(monkeypatch):
     monkeypatch.setattr(run_module, "ChunkSolver", VacuumSolver)
-
-
-def test_geodetic_to_local_inverts_local_to_geodetic():
-    from debrisjax.footprint import local_to_geodetic
-
-    x, y = np.array([1.0, -5e4, 2e5, 3e3]), np.array([0.0, 7e4, -1e5, -3e3])
-    back = geodetic_to_local(SITE, *local_to_geodetic(SITE, x, y))
-    assert np.allclose(back, (x, y), atol=1e-3, rtol=0.0)
 
 
 def test_without_increment_every_fragment_lands_on_the_ground_track(vacuum):

@@ -1,34 +1,14 @@
-"""The 2-D geometry a 6-DOF safety run uses from `debrisjax.footprint`, in one place: local
-(x, y) of geodetic impacts, and per class and failure time the statistics, containment
-contours and region polygons."""
+"""Per class and failure time of a 6-DOF safety run, from `debrisjax.footprint`: the impact
+statistics, containment contours and the containment region polygon."""
 
 import numpy as np
-import pyproj
 
 from ..footprint import (
-    LaunchSite,
     containment_contours,
     footprint_statistics,
     impact_grid,
     region_polygons,
 )
-
-_GEOD = pyproj.Geod(ellps="WGS84")
-
-
-def geodetic_to_local(site: LaunchSite, latitude, longitude) -> tuple[np.ndarray, np.ndarray]:
-    """Local x (downrange along site.azimuth), y (cross-range, left) [m] (k,) of points at
-    latitude, longitude [deg] (k,): the inverse of `footprint.local_to_geodetic` (the site's
-    azimuthal equidistant plane; geodesic inverse by pyproj.Geod, WGS-84)."""
-    latitude, longitude = np.atleast_1d(latitude), np.atleast_1d(longitude)
-    azimuth, _, distance = _GEOD.inv(
-        np.full(latitude.shape, site.longitude),
-        np.full(latitude.shape, site.latitude),
-        longitude,
-        latitude,
-    )
-    theta = np.radians(site.azimuth - np.asarray(azimuth))
-    return distance * np.cos(theta), distance * np.sin(theta)
 
 
 def class_regions(x, y, *, levels, containment, bootstrap, confidence, seed):

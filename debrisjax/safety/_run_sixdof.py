@@ -19,9 +19,8 @@ import jax
 import numpy as np
 
 from .._status import Status
-from ..footprint import vincenty_direct
+from ..footprint import geodetic_to_local, vincenty_direct
 from ..montecarlo import ChunkSolver
-from ._geometry_2d import geodetic_to_local
 from ._release_3d import release_draws, release_velocity_ned
 from ._run import draw_samples, solve_blocks
 
