@@ -15,10 +15,10 @@ RELEASE_KEYS = ("initial.x", "initial.altitude", "initial.speed", "initial.fligh
 @dataclasses.dataclass(frozen=True, eq=False)
 class FragmentClass:
     """One class of the catalog: `count` fragments per breakup, each of `casualty_area`
-    [m^2]; `scenario` holds its body, aero, dispersion, the shared environment and the shared
-    [simulation] with the class's overrides (its [initial] is a placeholder: every sample's
-    release state replaces it); `breakup` draws its velocity increments; `resolved` is its
-    table in SI."""
+    [m^2]; `scenario` (a `Scenario`, or a `SixDofScenario` in a 6-DOF config) holds its body,
+    aero, dispersion, the shared environment and the shared [simulation] with the class's
+    overrides (its [initial] is a placeholder: every sample's release state replaces it);
+    `breakup` draws its velocity increments; `resolved` is its table in SI."""
 
     name: str
     count: int
