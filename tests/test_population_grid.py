@@ -51,6 +51,7 @@ def test_missing_lattice_cells_have_no_people():
         ([0.0, 1.0], [0.0, 1.0], [1.0, -2.0], "data row 2: density = -2.0: must be finite"),
         ([0.0, 95.0], [0.0, 1.0], [1.0, 1.0], "data row 2: latitude = 95.0: must be in"),
         ([3.0], [4.0], [1.0], "every row has the same centre"),
+        ([0.0, 1e-7, 80.0], [0.0, 1.0, 2.0], [1, 1, 1], "spans 800000001 x 3 cells, more than"),
     ],
 )
 def test_regular_grid_errors_name_row_and_value(lat, lon, rho, message):

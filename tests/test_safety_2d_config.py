@@ -74,3 +74,24 @@ def test_cli_runs_the_2d_example(tmp_path, capsys):
     assert summary["model"] == "sixdof" and len(summary["failure_times"]) == 3
     casualties = json.loads((tmp_path / "casualties.json").read_text())
     assert casualties["population"].endswith("population_grid.csv")
+
+
+def test_real_6dof_samples_do_not_depend_on_the_sample_count():
+    import dataclasses
+
+    import numpy as np
+
+    from debrisjax._status import Status
+    from debrisjax.safety import run_sixdof_safety_area
+
+    config = _load(EXAMPLE)
+    config = dataclasses.replace(
+        config, fragments=config.fragments[1:], failure_times=config.failure_times[:1]
+    )
+    few = run_sixdof_safety_area(config, samples=3, lanes=4).impacts[0][0]
+    more = run_sixdof_safety_area(config, samples=6, lanes=4).impacts[0][0]
+    for key, column in few.items():  # bitwise: the keys, draws and solves are per sample
+        assert np.array_equal(column, more[key][:3], equal_nan=True), key
+    assert np.all(few["status"] == Status.IMPACT) and np.all(np.isfinite(few["impact_x"]))
+    # the shared [dispersion] reaches the class: the wind draws differ per sample
+    assert np.unique(more["wind.rotation"]).size == 6

@@ -53,7 +53,8 @@ def read_launch_site(reader: Reader, data) -> LaunchSite:
 
 
 def sixdof_fragments(reader: Reader, data: dict, first: dict, read_fragments):
-    """(classes, `LaunchSite`, resolved {site, earth, dispersion}) of a 6-DOF safety config;
+    """(classes, `LaunchSite`, resolved {site, earth}) of a 6-DOF safety config (the shared
+    [dispersion] is resolved, in SI, in each class's dispersion);
     `first` is the nominal state at the first failure time (the placeholder release),
     `read_fragments(reader, data, placeholder, model, shared_keys)` reads the catalog."""
     if "site" not in data:
@@ -77,6 +78,5 @@ def sixdof_fragments(reader: Reader, data: dict, first: dict, read_fragments):
     resolved = {
         "site": dataclasses.asdict(site),
         "earth": fragments[0].scenario.resolved["earth"],
-        **({"dispersion": shared} if shared else {}),
     }
     return fragments, site, resolved

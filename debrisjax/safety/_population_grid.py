@@ -18,6 +18,8 @@ import shapely
 
 SPACING_TOLERANCE = 1e-6
 """Largest offset of a centre from the lattice, as a fraction of the spacing."""
+MAX_LATTICE_NODES = 10**7
+"""Largest lattice (rows x columns, listed or not) of a regular grid: its index is dense."""
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -45,7 +47,14 @@ class PopulationGrid:
         spacing = _spacing(lat, lon)
         lat0, dlat, i = _lattice(lat, "latitude", spacing[0], circular=False)
         lon0, dlon, j = _lattice(lon, "longitude", spacing[1], circular=True)
-        index = np.full((i.max() + 1, j.max() + 1), -1)
+        shape = (int(i.max()) + 1, int(j.max()) + 1)
+        if shape[0] * shape[1] > MAX_LATTICE_NODES:
+            raise ValueError(
+                f"population: the lattice of spacings {dlat!r} deg x {dlon!r} deg spans "
+                f"{shape[0]} x {shape[1]} cells, more than {MAX_LATTICE_NODES}: use coarser "
+                "cells or a GeoJSON of polygons"
+            )
+        index = np.full(shape, -1)
         for row, (a, b) in enumerate(zip(i, j, strict=True)):
             if index[a, b] >= 0:
                 raise ValueError(
