@@ -4,7 +4,8 @@ footprint (of a calibrated drop test with `--calibration` or a [calibration] tab
 Writes to DIR: `samples/` (the Parquet `samples` table, one row per sample), `manifest.json`,
 `summary.json` (counts by status, failures, speed), `footprint.json` (mean, covariance, sigma
 ellipses, 3-sigma extents with bootstrap intervals, containment contours, impact probability
-grid), `footprint.png`, and with a [site] `footprint.geojson` and `footprint.kml`.
+grid), `footprint.png`, and with a [site] `footprint.geojson`, `footprint.kml` and
+`footprint.html` (the offline interactive map). A 6-DOF config gives 2-D footprints.
 """
 
 import json
@@ -157,7 +158,34 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
         kwargs = dict(statistics=statistics, contours=contours, x=x, y=y)
         paths.append(write_geojson(out / "footprint.geojson", site, **kwargs))
         paths.append(write_kml(out / "footprint.kml", site, name=scenario.name, **kwargs))
+        paths.append(_write_map(out / "footprint.html", scenario.name, site, statistics, x, y))
     return paths
+
+
+def _write_map(path, name: str, site, statistics, x, y) -> pathlib.Path:
+    """footprint.html: the impacts, sigma ellipses and mean on the offline map; local x, y [m]
+    mapped by `local_to_geodetic` of `site`."""
+    import numpy as np
+
+    from debrisjax.footprint import local_to_geodetic
+    from debrisjax.plotting import footprint_map, save_map
+
+    def latlon(points):
+        return np.stack(local_to_geodetic(site, points[:, 0], points[:, 1]), axis=1)
+
+    y = np.zeros_like(x) if y is None else y
+    ellipses = [
+        (f"{e.sigma:g}-sigma ellipse ({100 * e.fraction:.1f} % of the impacts)", latlon(e.boundary))
+        for e in statistics.ellipses
+        if e.semi_minor > 0
+    ]
+    fmap = footprint_map(
+        impacts=latlon(np.stack([x, y], axis=1)),
+        ellipses=ellipses,
+        site=(site.latitude, site.longitude),
+        title=f"{name}: {x.size} impacts",
+    )
+    return save_map(fmap, path)
 
 
 _FRAMES = {
