@@ -8,13 +8,8 @@ grid), `footprint.png`, and with a [site] `footprint.geojson`, `footprint.kml` a
 `footprint.html` (the offline interactive map). A 6-DOF config gives 2-D footprints.
 """
 
-import json
-import math
 import pathlib
 import sys
-
-CONTAINMENT = (0.97, 0.99)
-"""Probabilities of the highest-density containment contours."""
 
 
 def register(commands) -> None:
@@ -68,7 +63,7 @@ def _run(args) -> int:
 
     if args.workers is None and args.scheduler is None:
         use_every_core()  # before JAX's first computation; Dask workers use one core each
-    from debrisjax.io import load_scenario, run_footprint, writable_folder
+    from debrisjax.io import load_scenario, run_footprint, writable_folder, write_footprint
 
     scenario = load_scenario(args.config, calibration=args.calibration)
     writable_folder(args.out)  # fail before the simulation, not after
@@ -108,129 +103,3 @@ def _run(args) -> int:
         )
         return 0 if args.allow_failures else 1
     return 0
-
-
-def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list[pathlib.Path]:
-    """Footprint statistics of the successful samples stored in `out`: footprint.json, and
-    footprint.png (`plots`), footprint.geojson and footprint.kml (when `scenario.site` is set).
-    Returns the paths written (none with fewer than 2 successful samples)."""
-    import numpy as np
-
-    from debrisjax.footprint import containment_contours, footprint_statistics, impact_grid
-    from debrisjax.io import atomic_write, write_geojson, write_kml
-
-    site = _launch_site(scenario)
-    x, y, failed = _impact_points(scenario, out, site)
-    if x.size < 2 or (np.ptp(x) == 0 and (y is None or np.ptp(y) == 0)):
-        print(
-            f"warning: {x.size} successful samples, not enough distinct impact points for "
-            "footprint statistics",
-            file=sys.stderr,
-        )
-        return []
-    out = pathlib.Path(out)
-    statistics = footprint_statistics(x, y, seed=seed)
-    grid = impact_grid(x, y)
-    contours = containment_contours(grid, CONTAINMENT)
-    footprint = {
-        "samples_used": int(x.size),
-        "failed_excluded": failed,
-        "frame": _FRAMES[scenario.model == "sixdof" and y is not None],
-        **statistics.to_dict(),
-        "containment_contours": [c.to_dict() for c in contours],
-        "impact_grid": {
-            "dimension": grid.dimension,
-            "bandwidth_m": grid.bandwidth.tolist(),
-            "x_edges_m": grid.x_edges.tolist(),
-            "y_edges_m": grid.y_edges.tolist(),
-            "kde_probability": grid.kde_probability.tolist(),
-            "histogram_probability": grid.histogram_probability.tolist(),
-        },
-    }
-    paths = [atomic_write(out / "footprint.json", json.dumps(footprint, indent=1) + "\n")]
-    if plots:
-        from debrisjax.plotting import plot_footprint
-
-        figure = plot_footprint(statistics, x, y, contours=contours)
-        figure.savefig(out / "footprint.png", dpi=150)
-        paths.append(out / "footprint.png")
-    if site is not None:
-        kwargs = dict(statistics=statistics, contours=contours, x=x, y=y)
-        paths.append(write_geojson(out / "footprint.geojson", site, **kwargs))
-        paths.append(write_kml(out / "footprint.kml", site, name=scenario.name, **kwargs))
-        paths.append(_write_map(out / "footprint.html", scenario.name, site, statistics, x, y))
-    return paths
-
-
-def _write_map(path, name: str, site, statistics, x, y) -> pathlib.Path:
-    """footprint.html: the impacts, sigma ellipses and mean on the offline map; local x, y [m]
-    mapped by `local_to_geodetic` of `site`."""
-    import numpy as np
-
-    from debrisjax.footprint import local_to_geodetic
-    from debrisjax.plotting import footprint_map, save_map
-
-    def latlon(points):
-        return np.stack(local_to_geodetic(site, points[:, 0], points[:, 1]), axis=1)
-
-    y = np.zeros_like(x) if y is None else y
-    ellipses = [
-        (f"{e.sigma:g}-sigma ellipse ({100 * e.fraction:.1f} % of the impacts)", latlon(e.boundary))
-        for e in statistics.ellipses
-        if e.semi_minor > 0
-    ]
-    fmap = footprint_map(
-        impacts=latlon(np.stack([x, y], axis=1)),
-        ellipses=ellipses,
-        site=(site.latitude, site.longitude),
-        title=f"{name}: {x.size} impacts",
-    )
-    return save_map(fmap, path)
-
-
-_FRAMES = {
-    False: "x downrange along the launch azimuth [m] (planar model: y = 0)",
-    True: "x downrange along site.heading, y cross-range to its left [m]: the site's azimuthal "
-    "equidistant projection of the impact latitude and longitude (a flat Earth: the ground "
-    "plane itself)",
-}
-
-
-def _launch_site(scenario):
-    """The `LaunchSite` of the scenario's [site] (degrees), or None."""
-    from debrisjax.footprint import LaunchSite
-
-    if scenario.site is None:
-        return None
-    site = scenario.site
-    azimuth = site["heading"] if "heading" in site else site["azimuth"]
-    return LaunchSite(
-        math.degrees(site["latitude"]),
-        math.degrees(site["longitude"]),
-        math.degrees(azimuth) % 360.0,
-    )
-
-
-def _impact_points(scenario, out, site):
-    """(x, y, failed count) of the stored samples that succeeded: y None for a planar run;
-    for a 6-DOF run over WGS-84, x, y of the impact latitude and longitude by
-    `geodetic_to_local` of the site; over a flat Earth, its downrange and cross-range."""
-    import numpy as np
-
-    from debrisjax.footprint import geodetic_to_local
-    from debrisjax.io import read_samples
-
-    if scenario.model != "sixdof":
-        table = read_samples(out, columns=["impact_x", "failure"]).to_pydict()
-        ok = np.array(table["failure"]) == ""
-        return np.asarray(table["impact_x"], dtype=float)[ok], None, int((~ok).sum())
-    columns = ["impact_latitude", "impact_longitude", "impact_downrange", "impact_crossrange"]
-    table = read_samples(out, columns=[*columns, "failure"]).to_pydict()
-    ok = np.array(table["failure"]) == ""
-    value = {name: np.asarray(table[name], dtype=float)[ok] for name in columns}
-    if scenario.resolved["earth"]["model"] == "flat":
-        x, y = value["impact_downrange"], -value["impact_crossrange"]
-    else:
-        latitude, longitude = (np.degrees(value[name]) for name in columns[:2])
-        x, y = geodetic_to_local(site, latitude, longitude)
-    return x, y, int((~ok).sum())

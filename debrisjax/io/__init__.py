@@ -26,6 +26,7 @@ from ._dispersion import read_dispersion as read_dispersion
 from ._files import csv_rows as csv_rows
 from ._files import number_at as number_at
 from ._files import read_text as read_text
+from ._footprint_files import write_footprint as write_footprint
 from ._footprint_run import run_footprint as run_footprint
 from ._geodetic_formats import to_geojson as to_geojson
 from ._geodetic_formats import to_kml as to_kml
