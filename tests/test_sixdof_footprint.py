@@ -240,3 +240,13 @@ def test_unknown_dispersion_key_is_refused(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "'body.masss' is not a continuous parameter" in err and "body.mass" in err
     assert "Traceback" not in err
+
+
+def test_packaged_example_disperses_the_wind_and_the_release():
+    from debrisjax.io import default_config_path
+
+    example = default_config_path().parent / "footprint_sixdof.toml"
+    scenario = load_scenario(example)
+    names = set(scenario.dispersion.names)
+    assert {"wind.speed_factor", "wind.rotation", "initial.velocity_down"} <= names
+    assert scenario.units["wind.rotation"] == "rad" and scenario.site["heading"] > 0
