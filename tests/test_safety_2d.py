@@ -170,3 +170,19 @@ def test_result_files(vacuum, tmp_path):
     assert json.loads((tmp_path / "safety_area.json").read_text())["model"] == "sixdof"
     lines = (tmp_path / "impacts.csv").read_text().splitlines()
     assert len(lines) == 1 + 2 * 2 * 60 and "impact_x" in lines[0]
+
+
+def test_safety_area_across_the_antimeridian(vacuum):
+    import shapely
+
+    site = LaunchSite(10.0, 179.84, 90.0)  # the first region lands across 180 deg
+    config = _config([Breakup(Maxwell(30.0))], samples=300)
+    config.site = site
+    area = safety_area_2d(config, run_sixdof_safety_area(config))
+    geometry = area.geodetic
+    assert geometry.is_valid and geometry.geom_type == "MultiPolygon"  # cut at 180 deg
+    lon = shapely.get_coordinates(geometry)[:, 0]
+    assert lon.min() >= -180.0 and lon.max() <= 180.0 and lon.min() < 0.0 < lon.max()
+    assert lon.max() == 180.0 and np.any(lon == -180.0)  # the pieces meet on the antimeridian
+    overall = area.summary["overall"]
+    assert overall["safety_area_km2"] == pytest.approx(overall["safety_area_local_km2"], rel=1e-3)
