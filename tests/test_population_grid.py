@@ -48,8 +48,13 @@ def test_missing_lattice_cells_have_no_people():
     [
         ([0.0, 0.0, 1.0], [0.0, 1.0, 2.5], [1, 1, 1], "data row 3: longitude = 2.5 deg is not on"),
         ([0.0, 0.0, 0.0], [0.0, 1.0, 1.0], [1, 1, 1], "data row 3: centre (0.0, 1.0) deg repeats"),
-        ([0.0, 1.0], [0.0, 1.0], [1.0, -2.0], "data row 2: density = -2.0: must be finite"),
-        ([0.0, 95.0], [0.0, 1.0], [1.0, 1.0], "data row 2: latitude = 95.0: must be in"),
+        (
+            [0.0, 1.0],
+            [0.0, 1.0],
+            [1.0, -2.0],
+            "data row 2: density = -2.0 people/m.2: must be finite",
+        ),
+        ([0.0, 95.0], [0.0, 1.0], [1.0, 1.0], "data row 2: latitude = 95.0 deg: must be in"),
         ([3.0], [4.0], [1.0], "every row has the same centre"),
         ([0.0, 1e-7, 80.0], [0.0, 1.0, 2.0], [1, 1, 1], "spans 800000001 x 3 cells, more than"),
     ],
@@ -80,7 +85,7 @@ def test_read_csv_density_per_km2_by_default(tmp_path):
 def test_read_errors_name_file_row_and_value(tmp_path):
     path = tmp_path / "grid.csv"
     path.write_text("latitude, longitude, density\n0, 0, 1\n0, 1, -4\n")
-    with pytest.raises(ConfigError, match=r"grid\.csv'.*data row 2: density = -4e-06"):
+    with pytest.raises(ConfigError, match=r"grid\.csv'.*data row 2: density = -4e-06 people/m\^2"):
         read_population_grid(path)
     path.write_text("latitude, longitude, density\n0, 0, 1\n0, x, 4\n")
     with pytest.raises(ConfigError, match=r"grid\.csv'.*line 3"):

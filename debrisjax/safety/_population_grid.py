@@ -135,17 +135,18 @@ def _column(name: str, values) -> np.ndarray:
 
 def _check_rows(lat, lon, rho) -> None:
     """ValueError naming the first row whose value is not finite or out of range."""
-    checks = [(rho, "density", "must be finite and >= 0", np.isfinite(rho) & (rho >= 0.0))]
+    ok = np.isfinite(rho) & (rho >= 0.0)
+    checks = [(rho, "density", "people/m^2: must be finite and >= 0", ok)]
     if lat is not None:
         checks += [
-            (lat, "latitude", "must be in (-90, 90) deg", np.abs(lat) < 90.0),
-            (lon, "longitude", "must be in [-180, 180) deg", (lon >= -180.0) & (lon < 180.0)),
+            (lat, "latitude", "deg: must be in (-90, 90) deg", np.abs(lat) < 90.0),
+            (lon, "longitude", "deg: must be in [-180, 180) deg", (lon >= -180.0) & (lon < 180.0)),
         ]
     for values, name, requirement, ok in checks:
         if not np.all(ok):
             row = int(np.flatnonzero(~ok)[0])
             label = f"data row {row + 1}" if lat is not None else f"features[{row}]"
-            raise ValueError(f"population {label}: {name} = {float(values[row])!r}: {requirement}")
+            raise ValueError(f"population {label}: {name} = {float(values[row])!r} {requirement}")
 
 
 def _gaps(centres: np.ndarray, circular: bool) -> np.ndarray:
