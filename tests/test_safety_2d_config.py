@@ -56,23 +56,34 @@ def test_planar_population_is_a_strip_sixdof_a_grid():
         _load({**EXAMPLE, "population": {"strip": "population_strip.csv"}})
 
 
+def _one_class_example(folder: pathlib.Path) -> pathlib.Path:
+    """The 2-D example with its second class only (one compiled solve: a fast CLI test)."""
+    text = (EXAMPLES / "safety_area_2d.toml").read_text()
+    first = text.index("[[fragment]]")
+    text = text[:first] + text[text.index("[[fragment]]", first + 1) :]
+    for name in ("launch_trajectory.csv", "population_grid.csv"):
+        text = text.replace(f'"{name}"', f'"{EXAMPLES / name}"')
+    path = folder / "one_class.toml"
+    path.write_text(text)
+    return path
+
+
 def test_cli_runs_the_2d_example(tmp_path, capsys):
     import json
 
     from debrisjax.cli import main
 
-    code = main(
-        ["safety-area", str(EXAMPLES / "safety_area_2d.toml"), "--samples", "6",
-         "--out", str(tmp_path)]
-    )  # fmt: skip
+    config = _one_class_example(tmp_path)
+    code = main(["safety-area", str(config), "--samples", "6", "--out", str(tmp_path / "out")])
     out = capsys.readouterr().out
-    assert code in (0, 1) and "safety area:" in out
+    assert code == 0 and "safety area:" in out and "Ec per launch" in out
     for name in ("safety_area.json", "safety_area.geojson", "safety_area.kml", "impacts.csv",
                  "casualties.json", "envelope.png", "safety_area.html"):  # fmt: skip
-        assert (tmp_path / name).is_file(), name
-    summary = json.loads((tmp_path / "safety_area.json").read_text())
+        assert (tmp_path / "out" / name).is_file(), name
+    summary = json.loads((tmp_path / "out" / "safety_area.json").read_text())
     assert summary["model"] == "sixdof" and len(summary["failure_times"]) == 3
-    casualties = json.loads((tmp_path / "casualties.json").read_text())
+    assert [c["name"] for c in summary["failure_times"][0]["classes"]] == ["pressure tank"]
+    casualties = json.loads((tmp_path / "out" / "casualties.json").read_text())
     assert casualties["population"].endswith("population_grid.csv")
 
 
