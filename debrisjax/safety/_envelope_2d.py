@@ -1,7 +1,7 @@
 """The 2-D safety area of a 6-DOF run: per class and failure time the impact statistics, the
 kernel-density containment contours and the region of the config's `containment` level
-(`_geometry_2d.class_regions`); the safety area is the union of those regions over every class
-and failure time (each class taken alone, so a rare heavy class is not averaged away by many
+(`class_footprint_2d`); the safety area is the union of those regions over every class and
+failure time (each class taken alone, so a rare heavy class is not averaged away by many
 light ones), in the site's local plane and as a WGS-84 lon/lat polygon (antimeridian cut,
 RFC 7946 winding) with its geodesic area.
 """
@@ -11,8 +11,8 @@ import dataclasses
 import numpy as np
 
 from ..footprint import geodesic_area, to_geodetic_geometry, union_region
+from ._class_footprint_2d import class_footprint_2d
 from ._envelope import failures
-from ._geometry_2d import class_regions
 
 CONTOUR_LEVELS = (0.97, 0.99, 0.999)
 """Containment probabilities of the reported contours (with the config's `containment`)."""
@@ -41,7 +41,7 @@ def safety_area_2d(config, run) -> SafetyArea2D:
             status = run.impacts[f][c]["status"]
             seed = int(np.random.SeedSequence([run.seed, f, fragment.stream]).generate_state(1)[0])
             x, y = run.impact_local(f, c)
-            stats, region = class_regions(
+            stats, region = class_footprint_2d(
                 x, y, levels=CONTOUR_LEVELS, containment=config.containment,
                 bootstrap=config.bootstrap, confidence=config.confidence, seed=seed,
             )  # fmt: skip

@@ -19,7 +19,7 @@ import jax
 import numpy as np
 
 from .._status import Status
-from ..footprint import geodetic_to_local, vincenty_direct
+from ..footprint import LaunchSite, geodetic_to_local, vincenty_direct
 from ..montecarlo import ChunkSolver
 from ._release_3d import release_draws, release_velocity_ned
 from ._run import draw_samples, solve_blocks
@@ -46,7 +46,7 @@ class SixDofSafetyRun:
     classes: tuple[str, ...]
     samples: int
     seed: int
-    site: object
+    site: LaunchSite
     impacts: tuple
 
     def _landed(self, f: int, c: int) -> dict:

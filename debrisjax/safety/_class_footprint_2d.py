@@ -1,5 +1,6 @@
-"""Per class and failure time of a 6-DOF safety run, from `debrisjax.footprint`: the impact
-statistics, containment contours and the containment region polygon."""
+"""The 2-D footprint of one class at one failure time of a 6-DOF safety run, by
+`debrisjax.footprint`: the impact statistics, containment contours and the containment region
+polygon."""
 
 import numpy as np
 
@@ -11,7 +12,7 @@ from ..footprint import (
 )
 
 
-def class_regions(x, y, *, levels, containment, bootstrap, confidence, seed):
+def class_footprint_2d(x, y, *, levels, containment, bootstrap, confidence, seed):
     """(JSON-ready statistics, region polygon [local m] of `containment`) of impacts x, y (n,)
     [m]: mean, covariance, 1/2/3-sigma ellipses with their measured containment, contours of
     `levels` with their areas. (None, None) below 3 impacts or with no spread."""
