@@ -159,3 +159,25 @@ def test_ec_is_zero_with_interval_zero_off_the_grid():
     config, run = _fake(grid, [[(np.full(5, 40.0), np.full(5, 40.0))]])
     entry = expected_casualties_2d(config, run)["failure_times"][0]["classes"][0]
     assert entry["ec"] == 0.0 and entry["ec_interval"] == [0.0, 0.0] and entry["hits"] == 0
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "message"),
+    [
+        ("g.geojson", "{not json", "not JSON"),
+        ("g.geojson", '{"type": "Feature"}', "expected a GeoJSON FeatureCollection"),
+        ("g.geojson", '{"type": "FeatureCollection", "features": []}', "non-empty list"),
+        ("g.geojson", '{"type": "FeatureCollection", "features": [{"properties": '
+         '{"density": 1}, "geometry": {"type": "Point", "coordinates": [0, 0]}}]}',
+         r"features\[0\]\.geometry\.type = 'Point'"),
+        ("g.geojson", '{"type": "FeatureCollection", "features": [{"properties": '
+         '{"density": 1}, "geometry": {"type": "Polygon", "coordinates": [[0, 0]]}}]}',
+         r"features\[0\]\.geometry: not valid Polygon"),
+        ("g.txt", "", "unknown suffix '.txt'"),
+    ],
+)  # fmt: skip
+def test_read_refuses_malformed_files(tmp_path, name, text, message):
+    path = tmp_path / name
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=message):
+        read_population_grid(path)
