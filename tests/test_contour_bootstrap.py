@@ -5,6 +5,9 @@ Oracle: for impacts N(0, S) with S diagonal, the kernel (h_i = f s_i) keeps the 
 the S-Mahalanobis distance, so the region holding a fraction p of the samples is the S-ellipse
 of area pi (-2 ln(1 - p)) sqrt(det S) (S the sample covariance). The ellipse of S + H^2 holds p
 of the KDE's mass instead, larger by 1 + f^2 (6 % at N = 4000): not the contour's definition.
+At p >= 0.97 the estimate runs low by 1-5 % (each sample's own kernel raises the density at
+it, so the level quantile is high) and the percentile interval, whose resamples repeat samples,
+lower still: it is checked at p = 0.9, where the bias is under 1 %.
 """
 
 import math
@@ -13,6 +16,7 @@ import numpy as np
 import pytest
 
 from debrisjax import footprint
+from debrisjax.footprint import _contour_bootstrap, _density
 
 N = 4000
 
@@ -25,7 +29,7 @@ def impacts():
 
 def test_interval_covers_the_gaussian_ellipse_and_the_estimate_matches_it(impacts):
     x, y = impacts
-    (interval,) = footprint.contour_area_intervals(x, y, (0.9,), n_bootstrap=40, bins=64)
+    (interval,) = footprint.contour_area_intervals(x, y, (0.9,), bins=64)
     ellipse = math.pi * -2 * math.log(0.1) * math.sqrt(np.linalg.det(np.cov(x, y)))
     assert interval.low < ellipse < interval.high
     assert interval.area == pytest.approx(ellipse, rel=0.03)
@@ -43,6 +47,25 @@ def test_point_estimate_is_the_contour_area_and_the_seed_fixes_the_interval(impa
     assert first == again and first != other
     area, low, high = first[1]  # unpacks as (area, low, high)
     assert low <= high
+
+
+def test_a_resampled_grid_is_the_kde_of_the_resample_with_the_full_bandwidth(impacts):
+    x, y = impacts
+    grid = footprint.impact_grid(x, y, bins=(40, 30))
+    (hx, hy), pick = grid.bandwidth, np.random.default_rng(5).integers(0, N, N)
+    masses = (
+        _density._cell_masses(x, hx, grid.x_edges),
+        _density._cell_masses(y, hy, grid.y_edges),
+    )
+    regrid = _contour_bootstrap._resampled_grid(grid, masses, x, y, pick)
+    direct = _density._kde_cells(x[pick], hx, grid.x_edges, y[pick], hy, grid.y_edges)
+    np.testing.assert_allclose(regrid.kde_probability, direct, rtol=1e-12, atol=1e-18)
+    counts = np.histogram2d(x[pick], y[pick], bins=[grid.x_edges, grid.y_edges])[0].T
+    np.testing.assert_allclose(regrid.histogram_probability, counts / N, rtol=1e-12)
+    expected = _density._sample_density(
+        grid.x_edges, grid.y_edges, regrid.density, x[pick], y[pick]
+    )
+    np.testing.assert_array_equal(regrid.sample_density, expected)
 
 
 def test_bad_arguments_are_refused(impacts):
