@@ -27,18 +27,26 @@ def _disc(x, y, radius, hole=None):
     return disc if hole is None else disc.difference(Point(*hole[:2]).buffer(hole[2], 64))
 
 
-CASES = {
-    "antimeridian": (footprint.LaunchSite(10.0, 179.9, 90.0), _disc(20e3, 5e3, 40e3)),
+POLE_DISTANCE = GEOD.inv(-173.0, 89.3, -173.0, 90.0)[2]  # on +x for a site with azimuth 0
+CASES = {  # name: site, local polygon, expected shape (parts on each side / closed at the pole)
+    "antimeridian": (footprint.LaunchSite(10.0, 179.9, 90.0), _disc(20e3, 5e3, 40e3), "cut"),
     "antimeridian with hole": (
         footprint.LaunchSite(0.0, 179.95, 0.0),
         _disc(0.0, 0.0, 40e3, (0.0, 0.0, 20e3)),
+        "cut",
     ),
-    "north pole": (footprint.LaunchSite(89.5, 30.0, 10.0), _disc(10e3, 0.0, 100e3)),
+    "north pole": (footprint.LaunchSite(89.5, 30.0, 10.0), _disc(10e3, 0.0, 100e3), "cap"),
     "south pole with hole": (
         footprint.LaunchSite(-89.5, 30.0, 10.0),
         _disc(10e3, 0.0, 100e3, (10e3, 60e3, 20e3)),
+        "holed cap",
     ),
-    "70 S": (footprint.LaunchSite(-70.0, -60.0, 200.0), _disc(50e3, -10e3, 30e3)),
+    "north pole in the hole": (
+        footprint.LaunchSite(89.3, -173.0, 0.0),
+        _disc(POLE_DISTANCE - 20e3, 10e3, 90e3, (POLE_DISTANCE + 5e3, 0.0, 25e3)),
+        "band",
+    ),
+    "70 S": (footprint.LaunchSite(-70.0, -60.0, 200.0), _disc(50e3, -10e3, 30e3), "plain"),
 }
 
 
@@ -57,28 +65,28 @@ def _check_rfc7946(geometry):
 
 @pytest.mark.parametrize("name", CASES)
 def test_geodetic_polygon_is_valid_rfc7946_with_the_local_area(name):
-    site, local = CASES[name]
+    site, local, shape = CASES[name]
     geometry = footprint.to_geodetic_geometry(site, local)
     parts = _check_rfc7946(geometry)
-    # a hole crossing the antimeridian is cut with its exterior: two C-shaped parts, no hole
-    assert sum(len(p.interiors) for p in parts) == (name == "south pole with hole")
     assert footprint.geodesic_area(geometry) == pytest.approx(local.area, rel=1e-3)
-    if name.startswith("antimeridian"):  # one part on each side, none crossing
+    # a hole crossing the antimeridian is cut with its exterior: two C-shaped parts, no hole
+    assert sum(len(p.interiors) for p in parts) == (shape == "holed cap")
+    pole = Point(0.0, 90.0 if site.latitude > 0 else -90.0)
+    if shape == "cut":  # one part on each side, none crossing
         assert len(parts) == 2
         assert sorted(p.bounds[0] for p in parts)[0] == -180.0
         assert sorted(p.bounds[2] for p in parts)[1] == 180.0
         assert all(p.bounds[2] - p.bounds[0] < 1.0 for p in parts)
-    elif name.endswith("pole") or "pole " in name:  # one part closed along the pole
-        pole = 90.0 if site.latitude > 0 else -90.0
-        assert len(parts) == 1 and pole in parts[0].bounds[1::2]
-        assert parts[0].bounds[::2] == (-180.0, 180.0)
-    else:
+    elif shape == "plain":
         assert len(parts) == 1 and np.all(np.abs(np.asarray(parts[0].exterior.coords)) < 180)
+    else:  # around the pole: all longitudes, the pole's edge covered or (band) not
+        assert len(parts) == 1 and parts[0].bounds[::2] == (-180.0, 180.0)
+        assert parts[0].covers(pole) == (shape != "band")
 
 
 @pytest.mark.parametrize("max_segment", [500.0, 2000.0])
 def test_edges_are_densified_to_max_segment(max_segment):
-    site, local = CASES["70 S"]
+    site, local, _ = CASES["70 S"]
     geometry = footprint.to_geodetic_geometry(site, local, max_segment=max_segment)
     ring = np.asarray(geometry.exterior.coords)
     lengths = GEOD.line_lengths(ring[:, 0], ring[:, 1])
@@ -87,7 +95,7 @@ def test_edges_are_densified_to_max_segment(max_segment):
 
 
 def test_bad_geometry_and_segment_are_refused():
-    site, local = CASES["70 S"]
+    site, local, _ = CASES["70 S"]
     with pytest.raises(ValueError, match="geometry_local is a Point"):
         footprint.to_geodetic_geometry(site, Point(0, 0))
     with pytest.raises(ValueError, match="max_segment"):
@@ -134,7 +142,7 @@ def _lonlat_features(tmp_path):
     """The antimeridian, north-pole and holed south-pole polygons written by io.write_geojson."""
     site = footprint.LaunchSite(0.0, 0.0, 0.0)
     polygons = [
-        (name, footprint.to_geodetic_geometry(*CASES[name]), {"kind": "safety_area", "k": i})
+        (name, footprint.to_geodetic_geometry(*CASES[name][:2]), {"kind": "safety_area", "k": i})
         for i, name in enumerate(["antimeridian", "north pole", "south pole with hole"])
     ]
     path = dio.write_geojson(tmp_path / "areas.geojson", site, polygons=polygons)
@@ -155,9 +163,9 @@ def test_geojson_polygons_round_trip_through_shapely_valid_per_rfc7946(tmp_path)
 
 
 def test_kml_polygons_have_outer_and_inner_boundaries(tmp_path):
-    site, local = CASES["south pole with hole"]
+    site, local, _ = CASES["south pole with hole"]
     polygons = [
-        ("cut", footprint.to_geodetic_geometry(*CASES["antimeridian"]), {}),
+        ("cut", footprint.to_geodetic_geometry(*CASES["antimeridian"][:2]), {}),
         ("holed", footprint.to_geodetic_geometry(site, local), {"area_km2": 1.0}),
     ]
     path = dio.write_kml(tmp_path / "areas.kml", site, polygons=polygons)

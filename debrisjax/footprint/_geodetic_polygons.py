@@ -6,7 +6,9 @@ is made RFC 7946-correct (section 3.1.6 and 3.1.9) by the `antimeridian` package
 `fix_polygon`: rings crossing the antimeridian are cut into parts on each side (longitudes in
 [-180, 180], crossings on the great circle), a ring around a pole is closed along the pole
 (which pole a ring encloses is decided in the local plane, where the pole is a point), exterior
-rings run counterclockwise and holes clockwise. A hole around a pole is not supported.
+rings run counterclockwise and holes clockwise. Each ring is fixed as the region it encloses
+and the holes' regions are subtracted in the longitude-latitude plane, so that holes crossing the
+antimeridian or around a pole come out right too.
 """
 
 import antimeridian
@@ -29,23 +31,16 @@ def to_geodetic_geometry(
     [deg]: edges densified in the local plane to at most `max_segment` [m] (> 0), cut at the
     antimeridian, pole-enclosing rings closed along the pole, RFC 7946 winding."""
     check_range("max_segment", max_segment, low=0.0, unit="m")
-    parts = _polygon_parts("geometry_local", geometry_local)
-    poles = {sign: Point(_pole_local(site, sign)) for sign in (1, -1)}
+    poles = [Point(_pole_local(site, sign)) for sign in (1, -1)]
     fixed = []
-    for part in parts:
-        part = orient(shapely.segmentize(part, max_segment), 1.0)
-        shell = Polygon(part.exterior)
-        lonlat = Polygon(
-            _ring_lonlat(site, part.exterior), [_ring_lonlat(site, r) for r in part.interiors]
-        )
-        result = antimeridian.fix_polygon(
-            lonlat,
-            force_north_pole=shell.contains(poles[1]),
-            force_south_pole=shell.contains(poles[-1]),
-            fix_winding=False,
-        )
-        fixed.extend(_polygon_parts("fixed geometry", result))
-    fixed = [orient(p, 1.0) for p in fixed]
+    for part in _polygon_parts("geometry_local", geometry_local):
+        part = shapely.segmentize(part, max_segment)
+        region = _fixed_ring(site, part.exterior, poles)
+        if part.interiors:
+            holes = shapely.union_all([_fixed_ring(site, r, poles) for r in part.interiors])
+            region = region.difference(holes)
+        fixed.extend(p for p in shapely.get_parts(region) if isinstance(p, Polygon))
+    fixed = [orient(p, 1.0) for p in fixed if not p.is_empty]
     return fixed[0] if len(fixed) == 1 else MultiPolygon(fixed)
 
 
@@ -67,11 +62,18 @@ def _polygon_parts(name: str, geometry) -> list[Polygon]:
     )
 
 
-def _ring_lonlat(site: LaunchSite, ring) -> np.ndarray:
-    """(M, 2) longitude, latitude [deg] of a local ring's vertices."""
-    xy = np.asarray(ring.coords)
+def _fixed_ring(site: LaunchSite, ring, poles) -> Polygon | MultiPolygon:
+    """The region inside a local ring, in longitude, latitude [deg], cut and closed by
+    `antimeridian.fix_polygon` (told which of the `poles`, local Points, the ring encloses)."""
+    inside = orient(Polygon(ring), 1.0)
+    xy = np.asarray(inside.exterior.coords)
     latitude, longitude = local_to_geodetic(site, xy[:, 0], xy[:, 1])
-    return np.stack([longitude, latitude], axis=1)
+    return antimeridian.fix_polygon(
+        Polygon(np.stack([longitude, latitude], axis=1)),
+        force_north_pole=inside.contains(poles[0]),
+        force_south_pole=inside.contains(poles[1]),
+        fix_winding=False,
+    )
 
 
 def _pole_local(site: LaunchSite, sign: int) -> tuple[float, float]:
