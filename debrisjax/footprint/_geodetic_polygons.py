@@ -19,7 +19,7 @@ from shapely.geometry import MultiPolygon, Point, Polygon
 from shapely.geometry.polygon import orient
 
 from .._validation import check_range
-from ._geodetic import LaunchSite, local_to_geodetic
+from ._geodetic import LaunchSite, geodetic_to_local, local_to_geodetic
 
 _GEOD = pyproj.Geod(ellps="WGS84")
 
@@ -31,7 +31,7 @@ def to_geodetic_geometry(
     [deg]: edges densified in the local plane to at most `max_segment` [m] (> 0), cut at the
     antimeridian, pole-enclosing rings closed along the pole, RFC 7946 winding."""
     check_range("max_segment", max_segment, low=0.0, unit="m")
-    poles = [Point(_pole_local(site, sign)) for sign in (1, -1)]
+    poles = [Point(np.ravel(geodetic_to_local(site, lat, 0.0))) for lat in (90.0, -90.0)]
     fixed = []
     for part in _polygon_parts("geometry_local", geometry_local):
         part = shapely.segmentize(part, max_segment)
@@ -74,11 +74,3 @@ def _fixed_ring(site: LaunchSite, ring, poles) -> Polygon | MultiPolygon:
         force_south_pole=inside.contains(poles[1]),
         fix_winding=False,
     )
-
-
-def _pole_local(site: LaunchSite, sign: int) -> tuple[float, float]:
-    """Local x, y [m] of the north (sign 1) or south (-1) pole: its geodesic distance and
-    azimuth from the site, placed as `local_to_geodetic` places points."""
-    azimuth, _, distance = _GEOD.inv(site.longitude, site.latitude, 0.0, 90.0 * sign)
-    angle = np.radians(site.azimuth - azimuth)
-    return distance * np.cos(angle), distance * np.sin(angle)
