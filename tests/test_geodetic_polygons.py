@@ -190,3 +190,21 @@ def test_writers_refuse_malformed_polygons(tmp_path):
             dio.to_geojson(site, polygons=polygons)
         with pytest.raises(dio.ConfigError, match=match):
             dio.to_kml(site, polygons=polygons)
+
+
+def test_a_containment_region_across_the_antimeridian_keeps_its_area_in_geojson(tmp_path):
+    rng = np.random.default_rng(7)
+    x, y = rng.normal(30e3, 8e3, 3000), rng.normal(0.0, 4e3, 3000)
+    grid = footprint.impact_grid(x, y, bins=60)
+    regions = [
+        footprint.region_polygons(grid, c.level)
+        for c in footprint.containment_contours(grid, (0.9, 0.99))
+    ]
+    local = footprint.union_region(regions)  # the 99 % region holds the 90 % one
+    assert local.area == pytest.approx(regions[1].area, rel=1e-12)
+    site = footprint.LaunchSite(-20.0, 179.8, 95.0)
+    geometry = footprint.to_geodetic_geometry(site, local)
+    path = dio.write_geojson(tmp_path / "a.geojson", site, polygons=[("99 %", geometry, {})])
+    shape = shapely.geometry.shape(json.loads(path.read_text())["features"][0]["geometry"])
+    assert len(_check_rfc7946(shape)) == 2
+    assert footprint.geodesic_area(shape) == pytest.approx(local.area, rel=1e-3)
