@@ -12,6 +12,9 @@ import numpy as np
 import pyproj
 import pytest
 import shapely
+from hypothesis import HealthCheck, example, given, settings
+from hypothesis import strategies as st
+from shapely import affinity
 from shapely.geometry import MultiPolygon, Point, Polygon
 
 from debrisjax import footprint
@@ -82,6 +85,31 @@ def test_geodetic_polygon_is_valid_rfc7946_with_the_local_area(name):
     else:  # around the pole: all longitudes, the pole's edge covered or (band) not
         assert len(parts) == 1 and parts[0].bounds[::2] == (-180.0, 180.0)
         assert parts[0].covers(pole) == (shape != "band")
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    latitude=st.one_of(st.floats(-89.95, 89.95), st.floats(85.0, 89.95), st.floats(-89.95, -85.0)),
+    longitude=st.one_of(st.floats(-180.0, 179.999), st.floats(179.5, 179.999)),
+    azimuth=st.floats(0.0, 359.9),
+    centre=st.tuples(st.floats(-150e3, 150e3), st.floats(-150e3, 150e3)),
+    radius=st.floats(1e3, 150e3),
+    shape=st.tuples(st.floats(0.2, 1.0), st.floats(0.0, 180.0)),
+    hole=st.one_of(st.none(), st.floats(0.05, 0.3)),
+)
+@example(0.0, 0.0, 0.0, (0.0, 0.0), 1000.0, (0.296875, 0.0), 0.296875)  # hole touching the ellipse
+def test_any_ellipse_near_the_poles_or_the_antimeridian_is_valid_with_its_area(
+    latitude, longitude, azimuth, centre, radius, shape, hole
+):
+    ellipse = affinity.rotate(
+        affinity.scale(Point(*centre).buffer(radius, 32), 1.0, shape[0]), shape[1]
+    )
+    if hole is not None:
+        ellipse = ellipse.difference(ellipse.centroid.buffer(hole * radius, 32))
+    site = footprint.LaunchSite(latitude, longitude, azimuth)
+    geometry = footprint.to_geodetic_geometry(site, ellipse)
+    _check_rfc7946(geometry)
+    assert footprint.geodesic_area(geometry) == pytest.approx(ellipse.area, rel=1e-3)
 
 
 @pytest.mark.parametrize("max_segment", [500.0, 2000.0])

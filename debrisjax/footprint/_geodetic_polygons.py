@@ -8,7 +8,8 @@ is made RFC 7946-correct (section 3.1.6 and 3.1.9) by the `antimeridian` package
 (which pole a ring encloses is decided in the local plane, where the pole is a point), exterior
 rings run counterclockwise and holes clockwise. Each ring is fixed as the region it encloses
 and the holes' regions are subtracted in the longitude-latitude plane, so that holes crossing the
-antimeridian or around a pole come out right too.
+antimeridian or around a pole come out right too; a result made invalid by rounding (a ring
+that touched itself in the local plane) is repaired by make_valid.
 """
 
 import antimeridian
@@ -20,6 +21,7 @@ from shapely.geometry.polygon import orient
 
 from .._validation import check_range
 from ._geodetic import LaunchSite, geodetic_to_local, local_to_geodetic
+from ._regions import _polygonal
 
 _GEOD = pyproj.Geod(ellps="WGS84")
 
@@ -40,8 +42,7 @@ def to_geodetic_geometry(
             holes = shapely.union_all([_fixed_ring(site, r, poles) for r in part.interiors])
             region = region.difference(holes)
         fixed.extend(p for p in shapely.get_parts(region) if isinstance(p, Polygon))
-    fixed = [orient(p, 1.0) for p in fixed if not p.is_empty]
-    return fixed[0] if len(fixed) == 1 else MultiPolygon(fixed)
+    return _polygonal(MultiPolygon([p for p in fixed if not p.is_empty]))
 
 
 def geodesic_area(geometry_lonlat) -> float:

@@ -43,8 +43,13 @@ def union_region(polygons) -> Polygon | MultiPolygon:
                 f"polygons[{k}] is a {type(p).__name__}: it must be a shapely Polygon or "
                 "MultiPolygon"
             )
-    union = shapely.union_all([shapely.make_valid(p) for p in polygons])
-    parts = _as_multipolygon(shapely.make_valid(union)).geoms
+    return _polygonal(shapely.union_all([shapely.make_valid(p) for p in polygons]))
+
+
+def _polygonal(geometry) -> Polygon | MultiPolygon:
+    """`geometry` repaired by make_valid if invalid, its polygonal parts oriented, as one
+    Polygon or a MultiPolygon."""
+    parts = _as_multipolygon(shapely.make_valid(geometry)).geoms
     return parts[0] if len(parts) == 1 else MultiPolygon(list(parts))
 
 
