@@ -14,7 +14,6 @@ that touched itself in the local plane) is repaired by make_valid.
 
 import antimeridian
 import numpy as np
-import pyproj
 import shapely
 from shapely.geometry import MultiPolygon, Point, Polygon
 from shapely.geometry.polygon import orient
@@ -22,8 +21,6 @@ from shapely.geometry.polygon import orient
 from .._validation import check_range
 from ._geodetic import LaunchSite, geodetic_to_local, local_to_geodetic
 from ._regions import _polygonal
-
-_GEOD = pyproj.Geod(ellps="WGS84")
 
 
 def to_geodetic_geometry(
@@ -49,8 +46,11 @@ def geodesic_area(geometry_lonlat) -> float:
     """Area [m^2] on the WGS84 ellipsoid of a shapely Polygon or MultiPolygon in longitude,
     latitude [deg] with RFC 7946 winding (edges read as geodesics; Karney 2013 by
     `pyproj.Geod.geometry_area_perimeter`, which counts clockwise holes negative)."""
+    import pyproj  # imported where used, as by geodetic_to_local
+
+    geod = pyproj.Geod(ellps="WGS84")
     parts = _polygon_parts("geometry_lonlat", geometry_lonlat)
-    return float(sum(_GEOD.geometry_area_perimeter(orient(p, 1.0))[0] for p in parts))
+    return float(sum(geod.geometry_area_perimeter(orient(p, 1.0))[0] for p in parts))
 
 
 def _polygon_parts(name: str, geometry) -> list[Polygon]:
