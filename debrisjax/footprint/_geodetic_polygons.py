@@ -6,20 +6,21 @@ is made RFC 7946-correct (section 3.1.6 and 3.1.9) by the `antimeridian` package
 `fix_polygon`: rings crossing the antimeridian are cut into parts on each side (longitudes in
 [-180, 180], crossings on the great circle), a ring around a pole is closed along the pole
 (which pole a ring encloses is decided in the local plane, where the pole is a point), exterior
-rings run counterclockwise and holes clockwise. A hole around a pole is not supported.
+rings run counterclockwise and holes clockwise. Each ring is fixed as the region it encloses
+and the holes' regions are subtracted in the longitude-latitude plane, so that holes crossing the
+antimeridian or around a pole come out right too; a result made invalid by rounding (a ring
+that touched itself in the local plane) is repaired by make_valid.
 """
 
 import antimeridian
 import numpy as np
-import pyproj
 import shapely
 from shapely.geometry import MultiPolygon, Point, Polygon
 from shapely.geometry.polygon import orient
 
 from .._validation import check_range
-from ._geodetic import LaunchSite, local_to_geodetic
-
-_GEOD = pyproj.Geod(ellps="WGS84")
+from ._geodetic import LaunchSite, geodetic_to_local, local_to_geodetic
+from ._regions import _polygonal
 
 
 def to_geodetic_geometry(
@@ -29,32 +30,27 @@ def to_geodetic_geometry(
     [deg]: edges densified in the local plane to at most `max_segment` [m] (> 0), cut at the
     antimeridian, pole-enclosing rings closed along the pole, RFC 7946 winding."""
     check_range("max_segment", max_segment, low=0.0, unit="m")
-    parts = _polygon_parts("geometry_local", geometry_local)
-    poles = {sign: Point(_pole_local(site, sign)) for sign in (1, -1)}
+    poles = [Point(np.ravel(geodetic_to_local(site, lat, 0.0))) for lat in (90.0, -90.0)]
     fixed = []
-    for part in parts:
-        part = orient(shapely.segmentize(part, max_segment), 1.0)
-        shell = Polygon(part.exterior)
-        lonlat = Polygon(
-            _ring_lonlat(site, part.exterior), [_ring_lonlat(site, r) for r in part.interiors]
-        )
-        result = antimeridian.fix_polygon(
-            lonlat,
-            force_north_pole=shell.contains(poles[1]),
-            force_south_pole=shell.contains(poles[-1]),
-            fix_winding=False,
-        )
-        fixed.extend(_polygon_parts("fixed geometry", result))
-    fixed = [orient(p, 1.0) for p in fixed]
-    return fixed[0] if len(fixed) == 1 else MultiPolygon(fixed)
+    for part in _polygon_parts("geometry_local", geometry_local):
+        part = shapely.segmentize(part, max_segment)
+        region = _fixed_ring(site, part.exterior, poles)
+        if part.interiors:
+            holes = shapely.union_all([_fixed_ring(site, r, poles) for r in part.interiors])
+            region = region.difference(holes)
+        fixed.extend(p for p in shapely.get_parts(region) if isinstance(p, Polygon))
+    return _polygonal(MultiPolygon([p for p in fixed if not p.is_empty]))
 
 
 def geodesic_area(geometry_lonlat) -> float:
     """Area [m^2] on the WGS84 ellipsoid of a shapely Polygon or MultiPolygon in longitude,
     latitude [deg] with RFC 7946 winding (edges read as geodesics; Karney 2013 by
     `pyproj.Geod.geometry_area_perimeter`, which counts clockwise holes negative)."""
+    import pyproj  # imported where used, as by geodetic_to_local
+
+    geod = pyproj.Geod(ellps="WGS84")
     parts = _polygon_parts("geometry_lonlat", geometry_lonlat)
-    return float(sum(_GEOD.geometry_area_perimeter(orient(p, 1.0))[0] for p in parts))
+    return float(sum(geod.geometry_area_perimeter(orient(p, 1.0))[0] for p in parts))
 
 
 def _polygon_parts(name: str, geometry) -> list[Polygon]:
@@ -67,16 +63,15 @@ def _polygon_parts(name: str, geometry) -> list[Polygon]:
     )
 
 
-def _ring_lonlat(site: LaunchSite, ring) -> np.ndarray:
-    """(M, 2) longitude, latitude [deg] of a local ring's vertices."""
-    xy = np.asarray(ring.coords)
+def _fixed_ring(site: LaunchSite, ring, poles) -> Polygon | MultiPolygon:
+    """The region inside a local ring, in longitude, latitude [deg], cut and closed by
+    `antimeridian.fix_polygon` (told which of the `poles`, local Points, the ring encloses)."""
+    inside = orient(Polygon(ring), 1.0)
+    xy = np.asarray(inside.exterior.coords)
     latitude, longitude = local_to_geodetic(site, xy[:, 0], xy[:, 1])
-    return np.stack([longitude, latitude], axis=1)
-
-
-def _pole_local(site: LaunchSite, sign: int) -> tuple[float, float]:
-    """Local x, y [m] of the north (sign 1) or south (-1) pole: its geodesic distance and
-    azimuth from the site, placed as `local_to_geodetic` places points."""
-    azimuth, _, distance = _GEOD.inv(site.longitude, site.latitude, 0.0, 90.0 * sign)
-    angle = np.radians(site.azimuth - azimuth)
-    return distance * np.cos(angle), distance * np.sin(angle)
+    return antimeridian.fix_polygon(
+        Polygon(np.stack([longitude, latitude], axis=1)),
+        force_north_pole=inside.contains(poles[0]),
+        force_south_pole=inside.contains(poles[1]),
+        fix_winding=False,
+    )
