@@ -132,11 +132,15 @@ def test_vacuum_footprint_is_the_gaussian_oracle(vacuum):
         low, high = stats.binom.interval(0.999, VACUUM_SAMPLES, p)
         assert low <= ellipse["fraction_inside"] * VACUUM_SAMPLES <= high, ellipse
         assert ellipse["probability"] == pytest.approx(p)
-    # the contour holding fraction p has the true Gaussian's ellipse area (docs/footprint.md)
+    # the contour holding fraction p has the true Gaussian's ellipse area pi r^2 sigma_x sigma_y
+    # with r^2 = -2 ln(1 - p), the chi^2_2 quantile; its sample quantile has the relative
+    # standard deviation sqrt(p (1 - p) / N) / (pdf(r^2) r^2), pdf(r^2) = (1 - p) / 2
     for contour in footprint["containment_contours"]:
         p = contour["probability"]
-        area = math.pi * -2 * math.log1p(-p) * SIGMA_EAST * SIGMA_NORTH * t**2
-        assert contour["area"] == pytest.approx(area, rel=0.08), contour
+        r2 = -2 * math.log1p(-p)
+        area = math.pi * r2 * SIGMA_EAST * SIGMA_NORTH * t**2
+        spread = math.sqrt(p * (1 - p) / VACUUM_SAMPLES) / (0.5 * (1 - p) * r2)
+        assert contour["area"] == pytest.approx(area, rel=3 * spread + 0.02), contour
     collection = json.loads((vacuum / "footprint.geojson").read_text())
     kinds = {f["properties"]["kind"]: f["geometry"]["type"] for f in collection["features"]}
     assert kinds["sigma_ellipse"] == "Polygon" and kinds["impacts"] == "MultiPoint"

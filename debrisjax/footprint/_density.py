@@ -24,6 +24,7 @@ _CHUNK = 2**21
 _PAD = 5.0
 """The default grid spans the samples plus this many bandwidths on each side (mass lost < 1e-6)."""
 _ERFC = np.frompyfunc(math.erfc, 1, 1)
+SQRT_2PI = math.sqrt(2.0 * math.pi)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -142,23 +143,38 @@ def impact_grid(x, y=None, *, bins=200, extent=None, bandwidth_factor=None) -> I
 
 def containment_contours(grid: ImpactGrid, levels=(0.97, 0.99)) -> tuple[Contour, ...]:
     """Highest-density regions of `grid`'s KDE holding each of `levels` (in (0, 1)) of the
-    samples (Hyndman 1996: the level is the (1 - p) quantile of the density at the samples)."""
+    samples (Hyndman 1996: the level is the (1 - p) quantile of the density at the samples),
+    the density at each sample taken without its own kernel (`leave_one_out_density`)."""
     check_range("levels", levels, low=0.0, high=1.0, high_inclusive=False)
+    density = leave_one_out_density(grid)
     contours = []
     for p in np.atleast_1d(levels):
-        level = float(np.quantile(grid.sample_density, 1.0 - p))
+        level = float(np.quantile(density, 1.0 - p))
         inside = grid.density >= level
         contours.append(
             Contour(
                 probability=float(p),
                 level=level,
-                fraction=float(np.mean(grid.sample_density >= level)),
+                fraction=float(np.mean(density >= level)),
                 kde_mass=float(grid.kde_probability[inside].sum()),
                 area=float(inside.sum() * grid.cell_area),
                 lines=_lines(grid, level),
             )
         )
     return tuple(contours)
+
+
+def leave_one_out_density(grid: ImpactGrid) -> np.ndarray:
+    """(N,) KDE density at each sample without the sample's own kernel [1/m^2] ([1/m] in 1-D):
+    (N f_i - K(0)) / (N - 1), K(0) = 1 / (2 pi h_x h_y) (1 / (sqrt(2 pi) h_x) in 1-D), f_i the
+    grid's `sample_density`. With the own kernel, every sample sees a density raised by K(0) / N,
+    which moves the level of a high containment probability down into the tail: at N = 10^4
+    the 99 % region of a Gaussian came out 2.5 % too small, and a bootstrap resample, which
+    repeats samples, smaller still."""
+    n = grid.sample_density.size
+    h = grid.bandwidth
+    own = 1.0 / (2.0 * np.pi * h[0] * h[1]) if grid.dimension == 2 else 1.0 / (SQRT_2PI * h[0])
+    return np.maximum(n * grid.sample_density - own, 0.0) / (n - 1)
 
 
 def _lines(grid: ImpactGrid, level: float) -> tuple[np.ndarray, ...]:
