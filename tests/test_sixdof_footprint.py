@@ -7,11 +7,12 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 from scipy import stats
 from test_montecarlo import kill_and_resume
 
 from debrisjax.cli import main
-from debrisjax.footprint import LaunchSite, geodetic_to_local
+from debrisjax.footprint import LaunchSite, geodesic_area, geodetic_to_local
 from debrisjax.io import load_scenario, read_samples, run_footprint
 from debrisjax.scenario import build_case, parameters
 from debrisjax.sixdof import WindNED
@@ -141,9 +142,18 @@ def test_vacuum_footprint_is_the_gaussian_oracle(vacuum):
         area = math.pi * r2 * SIGMA_EAST * SIGMA_NORTH * t**2
         spread = math.sqrt(p * (1 - p) / VACUUM_SAMPLES) / (0.5 * (1 - p) * r2)
         assert contour["area"] == pytest.approx(area, rel=3 * spread + 0.02), contour
+        low, high = contour["area_interval_m2"]
+        assert low <= contour["area_interval_grid_m2"] <= high and high - low < 0.3 * area
     collection = json.loads((vacuum / "footprint.geojson").read_text())
     kinds = {f["properties"]["kind"]: f["geometry"]["type"] for f in collection["features"]}
     assert kinds["sigma_ellipse"] == "Polygon" and kinds["impacts"] == "MultiPoint"
+    regions = [f for f in collection["features"] if f["properties"]["kind"] == "containment_region"]
+    for feature, contour in zip(regions, footprint["containment_contours"], strict=True):
+        polygon = shapely.geometry.shape(feature["geometry"])
+        assert polygon.is_valid and shapely.Point(10.0, 45.0).distance(polygon) > 0
+        local = geodesic_area(polygon)
+        assert local == pytest.approx(contour["area"], rel=0.02)  # polygon vs cell count
+    assert "leaflet" in (vacuum / "footprint.html").read_text().lower()
 
 
 def test_stored_impacts_match_their_local_coordinates(vacuum):

@@ -4,20 +4,25 @@ contours, impact-probability grid), footprint.png, and with a [site] footprint.g
 footprint.kml and footprint.html (the offline map). Planar runs give 1-D footprints along the
 ground track, 6-DOF runs 2-D ones."""
 
+import dataclasses
 import json
 import math
 import pathlib
 import sys
 
 import numpy as np
+import shapely
 
 from ..footprint import (
     LaunchSite,
     containment_contours,
+    contour_area_intervals,
     footprint_statistics,
     geodetic_to_local,
     impact_grid,
     local_to_geodetic,
+    region_polygons,
+    to_geodetic_geometry,
 )
 from ._geodetic_formats import write_geojson, write_kml
 from ._sample_store import read_samples
@@ -29,9 +34,11 @@ CONTAINMENT = (0.97, 0.99)
 
 def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list[pathlib.Path]:
     """Footprint statistics of the successful samples stored in `out`: footprint.json, and
-    footprint.png (`plots`), footprint.geojson and footprint.kml (when `scenario.site` is set).
-    Returns the paths written (none with fewer than 2 successful samples)."""
-
+    footprint.png (`plots`), footprint.geojson, footprint.kml and footprint.html (when
+    `scenario.site` is set). Returns the paths written (none with fewer than 2 successful
+    samples). 2-D footprints (6-DOF runs) also get bootstrap intervals of the contour areas
+    and, in the geodetic files, the ellipses and containment regions as polygons cut at the
+    antimeridian (`footprint.to_geodetic_geometry`)."""
     site = _launch_site(scenario)
     x, y, failed = _impact_points(scenario, out, site)
     if x.size < 2 or (np.ptp(x) == 0 and (y is None or np.ptp(y) == 0)):
@@ -45,12 +52,19 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
     statistics = footprint_statistics(x, y, seed=seed)
     grid = impact_grid(x, y)
     contours = containment_contours(grid, CONTAINMENT)
+    rows = [c.to_dict() for c in contours]
+    if grid.dimension == 2:
+        intervals = contour_area_intervals(x, y, CONTAINMENT, seed=seed)
+        for row, interval in zip(rows, intervals, strict=True):
+            row["area_interval_m2"] = [interval.low, interval.high]
+            row["area_interval_grid_m2"] = interval.area
     footprint = {
         "samples_used": int(x.size),
         "failed_excluded": failed,
         "frame": _FRAMES[scenario.model == "sixdof" and y is not None],
         **statistics.to_dict(),
-        "containment_contours": [c.to_dict() for c in contours],
+        "containment_contours": rows,
+        "contour_area_bootstrap": _BOOTSTRAP if grid.dimension == 2 else None,
         "impact_grid": {
             "dimension": grid.dimension,
             "bandwidth_m": grid.bandwidth.tolist(),
@@ -68,34 +82,64 @@ def write_footprint(scenario, out, *, seed: int = 0, plots: bool = True) -> list
         figure.savefig(out / "footprint.png", dpi=150)
         paths.append(out / "footprint.png")
     if site is not None:
-        kwargs = dict(statistics=statistics, contours=contours, x=x, y=y)
-        paths.append(write_geojson(out / "footprint.geojson", site, **kwargs))
-        paths.append(write_kml(out / "footprint.kml", site, name=scenario.name, **kwargs))
-        paths.append(_write_map(out / "footprint.html", scenario.name, site, statistics, x, y))
+        paths += _geodetic_files(out, scenario.name, site, statistics, grid, contours, x, y)
     return paths
 
 
-def _write_map(path, name: str, site, statistics, x, y) -> pathlib.Path:
-    """footprint.html: the impacts, sigma ellipses and mean on the offline map; local x, y [m]
-    mapped by `local_to_geodetic` of `site`."""
+_BOOTSTRAP = (
+    "area_interval_m2: 95 % percentile-bootstrap interval of each contour area (100 resamples "
+    "on a 100 x 100 grid, footprint.contour_area_intervals); area_interval_grid_m2: the area on "
+    "that grid (area: on the 200 x 200 grid of impact_grid)"
+)
+
+
+def _geodetic_files(out, name, site, statistics, grid, contours, x, y) -> list[pathlib.Path]:
+    """footprint.geojson, .kml and .html. 1-D: impacts, mean, sigma intervals and contour
+    intervals as lines; 2-D: the ellipses and containment regions as polygons in lon/lat."""
     from ..plotting import footprint_map, save_map
 
-    def latlon(points):
-        return np.stack(local_to_geodetic(site, points[:, 0], points[:, 1]), axis=1)
-
-    y = np.zeros_like(x) if y is None else y
-    ellipses = [
-        (f"{e.sigma:g}-sigma ellipse ({100 * e.fraction:.1f} % of the impacts)", latlon(e.boundary))
-        for e in statistics.ellipses
-        if e.semi_minor > 0
+    kwargs = dict(statistics=statistics, contours=contours, x=x, y=y)
+    ellipses, regions = [], []
+    if grid.dimension == 2:
+        ellipses = [
+            (
+                f"{e.sigma:g}-sigma ellipse ({100 * e.fraction:.1f} % of the impacts)",
+                to_geodetic_geometry(site, shapely.Polygon(e.boundary)),
+                {"kind": "sigma_ellipse", **_without_rings(e.to_dict())},
+            )
+            for e in statistics.ellipses
+        ]
+        regions = [
+            (
+                f"{100 * c.probability:g} % containment region",
+                to_geodetic_geometry(site, region_polygons(grid, c.level)),
+                {"kind": "containment_region", **c.to_dict()},
+            )
+            for c in contours
+        ]
+        kwargs = dict(
+            statistics=dataclasses.replace(statistics, ellipses=()),
+            x=x,
+            y=y,
+            polygons=ellipses + regions,
+        )
+    paths = [
+        write_geojson(out / "footprint.geojson", site, **kwargs),
+        write_kml(out / "footprint.kml", site, name=name, **kwargs),
     ]
+    latitude, longitude = local_to_geodetic(site, x, np.zeros_like(x) if y is None else y)
     fmap = footprint_map(
-        impacts=latlon(np.stack([x, y], axis=1)),
-        ellipses=ellipses,
+        impacts=np.stack([latitude, longitude], axis=1),
+        ellipses=[(label, geometry) for label, geometry, _ in ellipses],
+        contours=[(label, geometry) for label, geometry, _ in regions],
         site=(site.latitude, site.longitude),
         title=f"{name}: {x.size} impacts",
     )
-    return save_map(fmap, path)
+    return [*paths, save_map(fmap, out / "footprint.html")]
+
+
+def _without_rings(properties: dict) -> dict:
+    return {k: v for k, v in properties.items() if k not in ("boundary_m", "extents_m")}
 
 
 _FRAMES = {
