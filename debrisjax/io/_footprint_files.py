@@ -28,7 +28,7 @@ from ._geodetic_formats import write_geojson, write_kml
 from ._sample_store import read_samples
 from ._writers import atomic_write
 
-CONTAINMENT = (0.97, 0.99)
+CONTAINMENT = (0.97, 0.99, 0.999)
 """Probabilities of the highest-density containment contours."""
 
 
