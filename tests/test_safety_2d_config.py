@@ -42,6 +42,14 @@ def test_site_errors_name_the_key(site, message):
         _load({**EXAMPLE, "site": site})
 
 
+def test_failures_below_the_sites_ground_are_refused():
+    """The ground of a 6-DOF safety config is site.altitude: a failure below it is refused."""
+    site = {**EXAMPLE["site"], "altitude": "100 km"}
+    with pytest.raises(ConfigError, match=r"not above site.altitude = 100000.0 m") as info:
+        _load({**EXAMPLE, "site": site})
+    assert info.value.key == "failure.times[0]"
+
+
 def test_a_key_in_both_dispersions_is_refused():
     data = copy.deepcopy(EXAMPLE)
     data["fragment"][0]["dispersion"]["wind.rotation"] = {"dist": "normal", "std": 0.1}

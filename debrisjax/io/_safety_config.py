@@ -70,6 +70,18 @@ GRAVITY_TURN = {
 SAFETY_KEYS = ("samples", "seed", "containment", "bootstrap", "confidence", "lanes")
 
 
+def _ground(data: dict) -> tuple[str, object]:
+    """(key, raw value) of the ground altitude: a 6-DOF config's site.altitude when given,
+    else simulation.ground_altitude (default 0)."""
+    site = data.get("site")
+    if is_sixdof(data) and isinstance(site, dict) and "altitude" in site:
+        return "site.altitude", site["altitude"]
+    sim = data.get("simulation", {})
+    return "simulation.ground_altitude", sim.get("ground_altitude", 0.0) if isinstance(
+        sim, dict
+    ) else 0.0
+
+
 def load_safety_config(path) -> SafetyConfig:
     """A `SafetyConfig` from a TOML file; every problem is a `ConfigError` naming the key."""
     path = pathlib.Path(path)
@@ -84,8 +96,8 @@ def safety_config_from_dict(
     reader.table(data, "", TOP_KEYS, required=("launch", "failure", "fragment"))
     name = reader.string(data, "", "name", default_name)
     sim = data.get("simulation", {})
-    raw_ground = sim.get("ground_altitude", 0.0) if isinstance(sim, dict) else 0.0
-    ground = parse_quantity(raw_ground, "length", "simulation.ground_altitude")
+    ground_key, raw_ground = _ground(data)
+    ground = parse_quantity(raw_ground, "length", ground_key)
     failure = reader.table(
         data["failure"], "failure", ("times", "probabilities"), required=("times",)
     )
@@ -99,7 +111,7 @@ def safety_config_from_dict(
         if not altitude > ground:
             raise ConfigError(
                 f"failure.times[{i}] = {float(times[i])!r} s: the vehicle is at altitude "
-                f"{altitude:.6g} m there, not above simulation.ground_altitude = {ground!r} m",
+                f"{altitude:.6g} m there, not above {ground_key} = {ground!r} m",
                 key=f"failure.times[{i}]",
             )
     probabilities = _probabilities(failure.get("probabilities"), len(times))
