@@ -65,7 +65,9 @@ def test_a_resampled_grid_is_the_kde_of_the_resample_with_the_full_bandwidth(imp
     expected = _density._sample_density(
         grid.x_edges, grid.y_edges, regrid.density, x[pick], y[pick]
     )
-    np.testing.assert_array_equal(regrid.sample_density, expected)
+    copies = np.bincount(pick, minlength=N)[pick] - 1  # their kernels are removed too
+    own = 1.0 / (2.0 * np.pi * hx * hy)
+    np.testing.assert_allclose(regrid.sample_density, expected - copies * own / N, rtol=1e-12)
 
 
 def test_bad_arguments_are_refused(impacts):

@@ -144,7 +144,7 @@ def test_vacuum_footprint_is_the_gaussian_oracle(vacuum):
         assert contour["area"] == pytest.approx(area, rel=3 * spread + 0.02), contour
         low, high = contour["area_interval_m2"]
         assert low <= contour["area_interval_grid_m2"] <= high
-        assert high - low < (0.3 if p <= 0.99 else 3.0) * area  # 2 samples beyond 99.9 %
+        assert high - low < (0.5 if p <= 0.99 else 3.0) * area  # 2 samples beyond 99.9 %
     collection = json.loads((vacuum / "footprint.geojson").read_text())
     kinds = {f["properties"]["kind"]: f["geometry"]["type"] for f in collection["features"]}
     assert kinds["sigma_ellipse"] == "Polygon" and kinds["impacts"] == "MultiPoint"

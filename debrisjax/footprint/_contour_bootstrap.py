@@ -14,7 +14,14 @@ import typing
 import numpy as np
 
 from .._validation import check_range
-from ._density import ImpactGrid, _cell_masses, _sample_density, containment_contours, impact_grid
+from ._density import (
+    ImpactGrid,
+    _cell_masses,
+    _sample_density,
+    containment_contours,
+    impact_grid,
+    own_kernel,
+)
 from ._statistics import _check_count, impact_points
 
 
@@ -58,9 +65,13 @@ def contour_area_intervals(
 
 def _resampled_grid(grid: ImpactGrid, masses, x, y, pick) -> ImpactGrid:
     """`grid` rebuilt for the resample x[pick], y[pick] with its bandwidth: the per-sample cell
-    masses (px (N, nx), py (N, ny)) weighted by each sample's draw count / N."""
+    masses (px (N, nx), py (N, ny)) weighted by each sample's draw count / N. A sample drawn
+    c times sees the c - 1 kernels of its copies removed from its density as well (the
+    leave-one-out level then removes its own): copies would otherwise make the tail look dense
+    and shrink every resampled region."""
     px, py = masses
-    weight = np.bincount(pick, minlength=x.size) / x.size
+    counts = np.bincount(pick, minlength=x.size)
+    weight = counts / x.size
     kde = (py.T * weight) @ px
     density = kde / grid.cell_area
     histogram = np.histogram2d(x, y, bins=[grid.x_edges, grid.y_edges], weights=weight)[0].T
@@ -69,5 +80,6 @@ def _resampled_grid(grid: ImpactGrid, masses, x, y, pick) -> ImpactGrid:
         kde_probability=kde,
         histogram_probability=histogram,
         density=density,
-        sample_density=_sample_density(grid.x_edges, grid.y_edges, density, x, y)[pick],
+        sample_density=_sample_density(grid.x_edges, grid.y_edges, density, x, y)[pick]
+        - (counts[pick] - 1) * own_kernel(grid) / x.size,
     )

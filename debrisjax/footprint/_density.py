@@ -172,9 +172,13 @@ def leave_one_out_density(grid: ImpactGrid) -> np.ndarray:
     the 99 % region of a Gaussian came out 2.5 % too small, and a bootstrap resample, which
     repeats samples, smaller still."""
     n = grid.sample_density.size
+    return np.maximum(n * grid.sample_density - own_kernel(grid), 0.0) / (n - 1)
+
+
+def own_kernel(grid: ImpactGrid) -> float:
+    """K(0), the kernel's peak density [1/m^2] ([1/m] in 1-D)."""
     h = grid.bandwidth
-    own = 1.0 / (2.0 * np.pi * h[0] * h[1]) if grid.dimension == 2 else 1.0 / (SQRT_2PI * h[0])
-    return np.maximum(n * grid.sample_density - own, 0.0) / (n - 1)
+    return 1.0 / (2.0 * np.pi * h[0] * h[1]) if grid.dimension == 2 else 1.0 / (SQRT_2PI * h[0])
 
 
 def _lines(grid: ImpactGrid, level: float) -> tuple[np.ndarray, ...]:
