@@ -34,11 +34,14 @@ SLOW_NOTEBOOKS = frozenset(
         "04_models_compared.ipynb",
         "05_footprint_and_safety_area.ipynb",
         "06_sensitivity.ipynb",
+        "07_calibration_from_video.ipynb",
+        "08_sixdof_and_checkcases.ipynb",
     }
 )
-"""Notebooks (run by nbmake) of CI's slow step: the paper reproductions and the sensitivity
-demos, whose claims are also tests here (together 8 minutes of the default suite's 2
-workers); 07 (calibration from a video) and 08 (6-DOF, check cases) run in the default suite.
+"""Notebooks (run by nbmake) of CI's slow step: the paper reproductions, the sensitivity
+demos, the calibration from a video and the 6-DOF check cases, whose claims are also tests
+here (01-06: 8 minutes of the default suite's 2 workers; 07 and 08: 130 s and 100 s); 09 (2-D
+footprints and safety areas, the newest) runs in the default suite.
 The hook is here, not in notebooks/conftest.py: a second module named `conftest` would shadow
 this one for `from conftest import REFERENCE`."""
 

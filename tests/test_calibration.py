@@ -42,6 +42,7 @@ def fit_of(scenario, track, **kwargs):
     return fit(scenario, track, KEYS, sigma=DEFAULT_NOISE, **kwargs)
 
 
+@pytest.mark.slow  # 60 s; one fit's recovery and the exact Jacobian stay in the default suite
 def test_fit_recovers_the_truth_over_twenty_seeds(drop_test):
     """CD0 and CM_alpha within two reported standard errors in at least 90 % of 20 seeds
     (measured: 95 %, 95 %); the reported standard errors within 30 % of the spread of the
