@@ -86,11 +86,9 @@ def draw_samples(fragment, seed: int, failure_index: int, ids: np.ndarray, draw=
     return jax.tree.map(lambda *parts: np.concatenate(parts)[: len(ids)], *blocks)
 
 
-def run_safety_area(config, *, samples=None, seed=None, lanes=None, progress=None):
-    """Simulate `samples` (default `config.samples`) fragments of every class of
-    `config.fragments` at every failure time; `seed` and `lanes` default to `config.seed` and
-    `config.lanes`. `progress(n)` is called after each block of n solved fragments. Returns a
-    `SafetyRun`."""
+def run_settings(config, samples, seed, lanes) -> tuple[int, int, int]:
+    """(samples, seed, lanes) of a run: the arguments, or `config`'s where None; ValueError
+    for fewer than 2 samples or a negative seed."""
     samples = config.samples if samples is None else int(samples)
     seed = config.seed if seed is None else int(seed)
     lanes = config.lanes if lanes is None else int(lanes)
@@ -98,6 +96,15 @@ def run_safety_area(config, *, samples=None, seed=None, lanes=None, progress=Non
         raise ValueError(f"samples = {samples!r}: must be an integer >= 2")
     if seed < 0:
         raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
+    return samples, seed, lanes
+
+
+def run_safety_area(config, *, samples=None, seed=None, lanes=None, progress=None):
+    """Simulate `samples` (default `config.samples`) fragments of every class of
+    `config.fragments` at every failure time; `seed` and `lanes` default to `config.seed` and
+    `config.lanes`. `progress(n)` is called after each block of n solved fragments. Returns a
+    `SafetyRun`."""
+    samples, seed, lanes = run_settings(config, samples, seed, lanes)
     nominal = config.trajectory.state_at(config.failure_times)
     ids = np.arange(samples)
     impacts = [[None] * len(config.fragments) for _ in config.failure_times]

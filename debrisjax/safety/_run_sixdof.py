@@ -22,7 +22,7 @@ from .._status import Status
 from ..footprint import LaunchSite, geodetic_to_local, vincenty_direct
 from ..montecarlo import ChunkSolver
 from ._release_3d import release_draws, release_velocity_ned
-from ._run import draw_samples, solve_blocks
+from ._run import draw_samples, run_settings, solve_blocks
 
 SIXDOF_RELEASE_KEYS = (
     "site.latitude", "site.longitude", "initial.altitude", "initial.velocity_north",
@@ -82,13 +82,7 @@ def _draw(dispersion, breakup, keys):
 def run_sixdof_safety_area(config, *, samples=None, seed=None, lanes=None, progress=None):
     """`run_safety_area` for a 6-DOF `config` (`config.model == "sixdof"`, `config.site` a
     `footprint.LaunchSite`); returns a `SixDofSafetyRun`."""
-    samples = config.samples if samples is None else int(samples)
-    seed = config.seed if seed is None else int(seed)
-    lanes = config.lanes if lanes is None else int(lanes)
-    if samples < 2:
-        raise ValueError(f"samples = {samples!r}: must be an integer >= 2")
-    if seed < 0:
-        raise ValueError(f"seed = {seed!r}: must be an integer >= 0")
+    samples, seed, lanes = run_settings(config, samples, seed, lanes)
     nominal = nominal_release(config.site, config.trajectory, config.failure_times)
     ids = np.arange(samples)
     impacts = [[None] * len(config.fragments) for _ in config.failure_times]
