@@ -217,6 +217,22 @@ def test_non_physical_draws_are_recorded_with_their_key(tmp_path, capsys):
     assert footprint["samples_used"] == (~bad).sum() and footprint["failed_excluded"] == bad.sum()
 
 
+def test_a_non_physical_wind_draw_names_its_key(tmp_path):
+    """A dispersed case is built with eqx.tree_at, which skips the constructors' checks: the
+    failure cause still names the key and its range (`check_sixdof_inputs`)."""
+    narrow = "mean = 1.0, std = 0.3, low = 0.0, high = 3.0 }"
+    assert narrow in TUMBLE
+    text = TUMBLE.replace(f'"truncated_normal", {narrow}', '"normal", mean = 1.0, std = 2.0 }')
+    (tmp_path / "wind.toml").write_text(text)
+    out = tmp_path / "out"
+    summary = run_footprint(load_scenario(tmp_path / "wind.toml"), 64, out, progress=False)
+    columns = _columns(out)
+    bad = columns["status"] == "non_physical"
+    assert summary["failed"] == bad.sum() > 0 and np.all(columns["wind.speed_factor"][bad] < 0)
+    for cause in columns["failure"][bad]:
+        assert cause.startswith("non_physical: wind.speed_factor = -") and "[0, 10]" in cause
+
+
 def test_wind_speed_factor_and_rotation():
     """A rotation of 90 deg turns a wind from the north into a wind from the east; the factor
     scales the horizontal components only."""

@@ -8,10 +8,9 @@ the config) or, for a non-physical draw, the offending input with its valid rang
 import numpy as np
 
 from .. import check_inputs
-from .._ranges import check
 from .._status import Status
 from ..scenario import SIXDOF_MODEL, build_case, stepsize_controller
-from ..sixdof import release_range
+from ..sixdof import check_sixdof_inputs
 
 _CAUSES = {
     Status.MAX_TIME: "no ground impact within simulation.max_time = {max_time:g} s",
@@ -47,7 +46,7 @@ def _cause(scenario, status: Status, values: dict, i: int) -> str:
         try:  # the concrete twins of the traced checks: the message names the key and range
             case = build_case(scenario, {name: float(column[i]) for name, column in values.items()})
             if scenario.model == SIXDOF_MODEL:
-                check("initial.altitude", case.initial.altitude, release_range(case.environment))
+                check_sixdof_inputs(case.body, case.initial, case.environment)
             else:
                 controller = stepsize_controller(scenario)
                 check_inputs(case.initial, case.environment, stepsize_controller=controller)

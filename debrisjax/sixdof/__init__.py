@@ -22,6 +22,7 @@ from ._rotations import from_euler as from_euler
 from ._rotations import rotation_matrix as rotation_matrix
 from ._setup import SixDofEnvironment as SixDofEnvironment
 from ._setup import SixDofInitial as SixDofInitial
+from ._simulate import check_sixdof_inputs as check_sixdof_inputs
 from ._simulate import ground_offsets as ground_offsets
 from ._simulate import release_range as release_range
 from ._simulate import simulate_sixdof as simulate_sixdof

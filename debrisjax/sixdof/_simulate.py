@@ -6,7 +6,16 @@ import jax
 import jax.numpy as jnp
 import optimistix as optx
 
-from .._ranges import INPUT_KEYS, Checked, Range, check, first_invalid, sanitized, under
+from .._ranges import (
+    INPUT_KEYS,
+    Checked,
+    Range,
+    check,
+    check_all,
+    first_invalid,
+    sanitized,
+    under,
+)
 from .._segments import _solver_status
 from .._simulate import _blank_if_invalid, _output_times
 from .._solvers import resolve_solver
@@ -76,6 +85,26 @@ def _as_arrays(tree):
     the same structure."""
     number = lambda x: isinstance(x, (float, int)) and not isinstance(x, bool)  # noqa: E731
     return jax.tree_util.tree_map(lambda x: jnp.asarray(x, float) if number(x) else x, tree)
+
+
+def check_sixdof_inputs(body: RigidBody, initial: SixDofInitial, env: SixDofEnvironment) -> None:
+    """The concrete twin of the solver's traced checks: `ValueError` naming the first input out
+    of its range (`debrisjax._ranges`), the release altitude included. Objects made with
+    `eqx.tree_at` (the dispersed cases of `debrisjax.scenario.build_case`) skip their
+    constructors' checks; this runs them."""
+    fields = (
+        under("body", body.checked_fields())
+        + under("initial", initial.checked_fields())
+        + under("env", env.checked_fields())
+    )
+    check_all(_Checkable(body, initial, env), fields)
+    check("initial.altitude", initial.altitude, release_range(env))
+
+
+class _Checkable(eqx.Module):
+    body: RigidBody
+    initial: SixDofInitial
+    env: SixDofEnvironment
 
 
 def release_range(env: SixDofEnvironment) -> Range:
